@@ -1,0 +1,36 @@
+# skinbot build wrapper. The two set-up commands of the README:
+#   make demo   installs dependencies, builds Release, designs and reports the beetle walk
+#   make test   installs dependencies, builds, runs the test suite
+BUILD_DIR ?= build
+JOBS ?= $(shell nproc)
+DEMO_OUT ?= runs/beetle_walk
+CTEST_ARGS ?=
+
+.PHONY: all deps configure build demo test bench format clean
+
+all: build
+
+deps:
+	@bash scripts/install_deps.sh
+
+configure: deps
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+
+build: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
+
+demo: build
+	@OPENBLAS_NUM_THREADS=$(JOBS) $(BUILD_DIR)/src/skinbot run examples/beetle_walk.toml --out $(DEMO_OUT)
+	@echo "run directory: $(abspath $(DEMO_OUT))"
+
+test: build
+	@cd $(BUILD_DIR) && OPENBLAS_NUM_THREADS=$(JOBS) ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
+
+bench: build
+	@for b in $(BUILD_DIR)/tests/bench/bench_*; do [ -x "$$b" ] && OPENBLAS_NUM_THREADS=$(JOBS) $$b; done
+
+format:
+	@find src tests -name '*.cpp' -o -name '*.h' | xargs clang-format -i
+
+clean:
+	@rm -rf $(BUILD_DIR)

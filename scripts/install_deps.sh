@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Installs skinbot's build and test dependencies from Debian 12's packages.
+# Idempotent: packages already present are skipped. When not root (and no sudo),
+# prints the exact apt-get line to run and exits 1.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config git
+  libeigen3-dev
+  coinor-libipopt-dev
+  libsuitesparse-dev libopenblas0-pthread libopenblas-pthread-dev
+  libosmesa6-dev
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
+  libhpdf-dev fonts-dejavu-core
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libtomlplusplus-dev libcli11-dev libkainjow-mustache-dev nlohmann-json3-dev
+  libmujoco-dev libqhull-dev
+  libbullet-dev
+  ffmpeg poppler-utils
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+line="apt-get install -y --no-install-recommends ${missing[*]}"
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null 2>&1 && sudo -n true 2>/dev/null; then
+    SUDO=sudo
+  else
+    echo "install_deps: missing packages; run as root:" >&2
+    echo "  apt-get update && $line" >&2
+    exit 1
+  fi
+else
+  SUDO=
+fi
+echo "install_deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

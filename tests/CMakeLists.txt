@@ -1,0 +1,53 @@
+# One GoogleTest executable per top-level tests/ folder (tests mirror src/).
+# Files named *_heavy_test.cpp go into a second executable per folder, labelled "heavy":
+# they run at a reduced default size in CI and at full size with SKINBOT_FULL=1.
+include(GoogleTest)
+
+set(SKINBOT_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set(SKINBOT_GOLDEN_DIR ${CMAKE_CURRENT_SOURCE_DIR}/golden)
+
+file(GLOB TEST_DIRS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${TEST_DIRS})
+  if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir} OR dir STREQUAL "data" OR dir STREQUAL "golden" OR dir STREQUAL "bench")
+    continue()
+  endif()
+  file(GLOB_RECURSE all_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
+  set(light_src)
+  set(heavy_src)
+  foreach(f ${all_src})
+    if(f MATCHES "_heavy_test\\.cpp$")
+      list(APPEND heavy_src ${f})
+    else()
+      list(APPEND light_src ${f})
+    endif()
+  endforeach()
+  foreach(kind light heavy)
+    if(kind STREQUAL "light")
+      set(srcs ${light_src})
+      set(exe test_${dir})
+    else()
+      set(srcs ${heavy_src})
+      set(exe test_${dir}_heavy)
+    endif()
+    if(NOT srcs)
+      continue()
+    endif()
+    add_executable(${exe} ${srcs})
+    target_link_libraries(${exe} PRIVATE skinbot_lib GTest::gtest GTest::gtest_main GTest::gmock)
+    target_compile_definitions(${exe} PRIVATE
+      SKINBOT_TEST_DATA_DIR="${SKINBOT_TEST_DATA_DIR}"
+      SKINBOT_GOLDEN_DIR="${SKINBOT_GOLDEN_DIR}"
+      SKINBOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      SKINBOT_BINARY="$<TARGET_FILE:skinbot>")
+    add_dependencies(${exe} skinbot)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/deps.cmake)
+      include(${CMAKE_CURRENT_SOURCE_DIR}/${dir}/deps.cmake)
+    endif()
+    gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60
+      PROPERTIES LABELS "${dir};${kind}" ENVIRONMENT "OPENBLAS_NUM_THREADS=2")
+  endforeach()
+endforeach()
+
+if(SKINBOT_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench)
+  add_subdirectory(bench)
+endif()
