@@ -51,7 +51,7 @@ endif()
 skinbot_require(OpenCV_FOUND "OpenCV (core, imgproc, imgcodecs, videoio)"
   "libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev")
 add_library(skinbot_opencv INTERFACE)
-target_include_directories(skinbot_opencv INTERFACE ${OPENCV_INCLUDE_DIR})
+target_include_directories(skinbot_opencv SYSTEM INTERFACE ${OPENCV_INCLUDE_DIR})
 target_link_libraries(skinbot_opencv INTERFACE ${OpenCV_LIBS})
 
 # libharu 2.3 has no CMake config or pkg-config file.

@@ -24,7 +24,8 @@ target_link_libraries(skinbot_lib
   PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE PkgConfig::IPOPT skinbot_cholmod PkgConfig::OSMESA
           skinbot_opencv skinbot_hpdf CGAL::CGAL tomlplusplus::tomlplusplus
-          nlohmann_json::nlohmann_json)
+)
+target_link_libraries(skinbot_lib PUBLIC nlohmann_json::nlohmann_json)
 target_include_directories(skinbot_lib PRIVATE ${CLI11_INCLUDE_DIR} ${MUSTACHE_INCLUDE_DIR})
 
 add_executable(skinbot cli/main.cpp)
