@@ -20,6 +20,7 @@ target_include_directories(skinbot_lib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/skinbot>)
 target_compile_options(skinbot_lib PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_options(skinbot_lib PRIVATE -Wl,--no-undefined)
 target_link_libraries(skinbot_lib
   PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE PkgConfig::IPOPT skinbot_cholmod PkgConfig::OSMESA

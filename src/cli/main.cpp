@@ -1,6 +1,70 @@
 // The skinbot command: argument parsing and calls into the library, nothing else.
+// Exit codes: 0 ok, 1 a requested check failed (e.g. image diff), 2 bad input or error.
+#include <CLI/CLI.hpp>
 #include <cstdio>
-int main(int, char**) {
-  std::puts("skinbot: under construction");
-  return 0;
+#include <iostream>
+
+#include "core/build_config.h"
+#include "core/error.h"
+#include "core/log.h"
+#include "pipeline/commands.h"
+
+int main(int argc, char** argv) {
+  using namespace skinbot;
+  CLI::App app{"skinbot: computational design of skinned quadruped robots.\n"
+               "Input is files, output is files; see README.md."};
+  app.set_version_flag("--version", std::string(build::kVersion));
+  app.require_subcommand(1);
+  bool verbose = false;
+  app.add_flag("-v,--verbose", verbose, "debug logging");
+
+  pipeline::RunArgs run;
+  auto* run_cmd = app.add_subcommand("run", "run every available stage of a scenario into a run directory");
+  run_cmd->add_option("scenario", run.scenario, "scenario TOML (e.g. examples/beetle_walk.toml)")->required();
+  run_cmd->add_option("--out", run.out_dir, "run directory to write (default: runs/<scenario name>)");
+
+  pipeline::ShapeArgs shape;
+  auto* shape_cmd = app.add_subcommand("shape", "mesh a robot's implicit body shape into its body mesh file");
+  shape_cmd->add_option("robot", shape.robot, "robot.toml, its folder, or a built-in robot name")->required();
+  shape_cmd->add_option("--out", shape.out_mesh, "mesh file to write (default: the robot's [body] mesh)");
+
+  pipeline::CheckMeshArgs check;
+  auto* check_cmd = app.add_subcommand("check-mesh", "report whether a surface mesh is closed, manifold and oriented");
+  check_cmd->add_option("mesh", check.mesh, "OBJ, STL, PLY or OFF file")->required();
+  check_cmd->add_option("--scale", check.scale, "metres per mesh unit")->default_val(1.0);
+
+  pipeline::UrdfArgs urdf;
+  auto* urdf_cmd = app.add_subcommand("urdf", "write the URDF of a robot's skeleton");
+  urdf_cmd->add_option("robot", urdf.robot, "robot.toml, its folder, or a built-in robot name")->required();
+  urdf_cmd->add_option("--out", urdf.out, "URDF file to write (default: stdout)");
+
+  pipeline::ImgdiffArgs diff;
+  auto* diff_cmd = app.add_subcommand("imgdiff", "compare two images: exit 0 within tolerance, 1 outside, 2 on error");
+  diff_cmd->add_option("expected", diff.expected, "expected (golden) image")->required();
+  diff_cmd->add_option("actual", diff.actual, "actual image")->required();
+  diff_cmd->add_option("--tolerance", diff.tolerance,
+                       "e.g. 0.001 (fraction of pixels), 0.5%, ssim:0.995, px:0.001,ssim:0.99,threshold:0.1");
+  diff_cmd->add_option("--out", diff.out_dir, "write expected/actual/diff PNGs and index.html here on failure");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  if (verbose) log::setLevel(log::Level::kDebug);
+  try {
+    if (*run_cmd) return pipeline::runCommand(run);
+    if (*shape_cmd) return pipeline::shapeCommand(shape);
+    if (*check_cmd) return pipeline::checkMeshCommand(check);
+    if (*urdf_cmd) return pipeline::urdfCommand(urdf);
+    if (*diff_cmd) return pipeline::imgdiffCommand(diff);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "skinbot: error: %s\n", e.what());
+    return e.kind() == ErrorKind::kCheckFailed ? 1 : 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "skinbot: internal error: %s\n", e.what());
+    return 2;
+  }
+  return 2;
 }

@@ -1,0 +1,381 @@
+#include "io/mesh_io.h"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cctype>
+#include <charconv>
+#include <cstring>
+#include <map>
+#include <sstream>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/error.h"
+#include "io/atomic_file.h"
+
+namespace skinbot::io {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+struct Builder {
+  std::vector<std::array<double, 3>> v;
+  std::vector<std::array<int, 3>> f;
+  TriMesh finish(const fs::path& path, double scale) const {
+    if (v.empty()) throwBadInput("mesh '" + path.string() + "' has no vertices");
+    if (f.empty()) throwBadInput("mesh '" + path.string() + "' has no faces");
+    TriMesh m;
+    m.V.resize(static_cast<Eigen::Index>(v.size()), 3);
+    for (size_t i = 0; i < v.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        if (!std::isfinite(v[i][k]))
+          throwBadInput("mesh '" + path.string() + "': vertex " + std::to_string(i) +
+                        " has a non-finite coordinate");
+        m.V(static_cast<Eigen::Index>(i), k) = v[i][k] * scale;
+      }
+    m.F.resize(static_cast<Eigen::Index>(f.size()), 3);
+    for (size_t i = 0; i < f.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        if (f[i][k] < 0 || f[i][k] >= static_cast<int>(v.size()))
+          throwBadInput("mesh '" + path.string() + "': face " + std::to_string(i) +
+                        " references vertex " + std::to_string(f[i][k]) + " but there are " +
+                        std::to_string(v.size()) + " vertices");
+        m.F(static_cast<Eigen::Index>(i), k) = f[i][k];
+      }
+    return m;
+  }
+  void addPolygon(const std::vector<int>& poly, const fs::path& path, size_t where) {
+    if (poly.size() < 3)
+      throwBadInput("mesh '" + path.string() + "': face at " + std::to_string(where) +
+                    " has fewer than 3 vertices");
+    for (size_t k = 1; k + 1 < poly.size(); ++k) f.push_back({poly[0], poly[k], poly[k + 1]});
+  }
+};
+
+double parseDouble(std::string_view s, const fs::path& path, size_t line) {
+  double x = 0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), x);
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size())
+    throwBadInput("mesh '" + path.string() + "' line " + std::to_string(line) +
+                  ": expected a number, got '" + std::string(s) + "'");
+  return x;
+}
+
+std::vector<std::string_view> splitWs(std::string_view s) {
+  std::vector<std::string_view> out;
+  size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+    size_t j = i;
+    while (j < s.size() && !std::isspace(static_cast<unsigned char>(s[j]))) ++j;
+    if (j > i) out.push_back(s.substr(i, j - i));
+    i = j;
+  }
+  return out;
+}
+
+template <typename Fn>
+void forEachLine(const std::string& text, Fn fn) {
+  size_t start = 0, line = 1;
+  while (start <= text.size()) {
+    size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    std::string_view l(text.data() + start, end - start);
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    fn(l, line);
+    if (end == text.size()) break;
+    start = end + 1;
+    ++line;
+  }
+}
+
+TriMesh readObj(const fs::path& path, const std::string& text, double scale) {
+  Builder b;
+  forEachLine(text, [&](std::string_view l, size_t line) {
+    const auto tok = splitWs(l);
+    if (tok.empty() || tok[0][0] == '#') return;
+    if (tok[0] == "v") {
+      if (tok.size() < 4)
+        throwBadInput("mesh '" + path.string() + "' line " + std::to_string(line) +
+                      ": vertex needs 3 coordinates");
+      b.v.push_back({parseDouble(tok[1], path, line), parseDouble(tok[2], path, line),
+                     parseDouble(tok[3], path, line)});
+    } else if (tok[0] == "f") {
+      std::vector<int> poly;
+      for (size_t k = 1; k < tok.size(); ++k) {
+        std::string_view t = tok[k].substr(0, tok[k].find('/'));
+        int idx = 0;
+        const auto r = std::from_chars(t.data(), t.data() + t.size(), idx);
+        if (r.ec != std::errc() || idx == 0)
+          throwBadInput("mesh '" + path.string() + "' line " + std::to_string(line) +
+                        ": bad face index '" + std::string(tok[k]) + "'");
+        poly.push_back(idx > 0 ? idx - 1 : static_cast<int>(b.v.size()) + idx);
+      }
+      b.addPolygon(poly, path, line);
+    }
+  });
+  return b.finish(path, scale);
+}
+
+TriMesh readOff(const fs::path& path, const std::string& text, double scale) {
+  std::vector<std::pair<std::string_view, size_t>> tokens;
+  forEachLine(text, [&](std::string_view l, size_t line) {
+    const size_t hash = l.find('#');
+    if (hash != std::string_view::npos) l = l.substr(0, hash);
+    for (auto t : splitWs(l)) tokens.emplace_back(t, line);
+  });
+  size_t i = 0;
+  auto next = [&]() -> std::pair<std::string_view, size_t> {
+    if (i >= tokens.size()) throwBadInput("mesh '" + path.string() + "': unexpected end of file");
+    return tokens[i++];
+  };
+  auto header = next();
+  if (header.first != "OFF") throwBadInput("mesh '" + path.string() + "': missing 'OFF' header");
+  auto num = [&]() {
+    auto [t, line] = next();
+    return parseDouble(t, path, line);
+  };
+  const int nv = static_cast<int>(num()), nf = static_cast<int>(num());
+  (void)num();
+  Builder b;
+  for (int k = 0; k < nv; ++k) b.v.push_back({num(), num(), num()});
+  for (int k = 0; k < nf; ++k) {
+    const int n = static_cast<int>(num());
+    std::vector<int> poly(n);
+    for (int& p : poly) p = static_cast<int>(num());
+    b.addPolygon(poly, path, static_cast<size_t>(k));
+  }
+  return b.finish(path, scale);
+}
+
+/// Welds exactly coincident vertices (STL stores each triangle's corners separately).
+void weld(Builder& b) {
+  std::map<std::array<double, 3>, int> index;
+  std::vector<std::array<double, 3>> v;
+  std::vector<int> remap(b.v.size());
+  for (size_t k = 0; k < b.v.size(); ++k) {
+    auto [it, inserted] = index.emplace(b.v[k], static_cast<int>(v.size()));
+    if (inserted) v.push_back(b.v[k]);
+    remap[k] = it->second;
+  }
+  for (auto& f : b.f)
+    for (int& c : f) c = remap[static_cast<size_t>(c)];
+  b.v = std::move(v);
+}
+
+TriMesh readStl(const fs::path& path, const std::string& text, double scale) {
+  Builder b;
+  const bool ascii_header = text.size() >= 5 && lower(text.substr(0, 5)) == "solid";
+  bool binary = !ascii_header;
+  if (text.size() >= 84) {
+    uint32_t n = 0;
+    std::memcpy(&n, text.data() + 80, 4);
+    if (84 + 50ull * n == text.size()) binary = true;
+  }
+  if (binary) {
+    if (text.size() < 84) throwBadInput("mesh '" + path.string() + "': binary STL shorter than its header");
+    uint32_t n = 0;
+    std::memcpy(&n, text.data() + 80, 4);
+    if (84 + 50ull * n != text.size())
+      throwBadInput("mesh '" + path.string() + "': binary STL says " + std::to_string(n) +
+                    " triangles but the file size does not match");
+    for (uint32_t t = 0; t < n; ++t) {
+      const char* p = text.data() + 84 + 50ull * t + 12;
+      std::array<int, 3> f{};
+      for (int c = 0; c < 3; ++c) {
+        float xyz[3];
+        std::memcpy(xyz, p + 12 * c, 12);
+        f[c] = static_cast<int>(b.v.size());
+        b.v.push_back({xyz[0], xyz[1], xyz[2]});
+      }
+      b.f.push_back(f);
+    }
+  } else {
+    std::vector<int> corners;
+    forEachLine(text, [&](std::string_view l, size_t line) {
+      const auto tok = splitWs(l);
+      if (tok.empty()) return;
+      if (tok[0] == "vertex") {
+        if (tok.size() < 4)
+          throwBadInput("mesh '" + path.string() + "' line " + std::to_string(line) + ": vertex needs 3 coordinates");
+        corners.push_back(static_cast<int>(b.v.size()));
+        b.v.push_back({parseDouble(tok[1], path, line), parseDouble(tok[2], path, line),
+                       parseDouble(tok[3], path, line)});
+      } else if (tok[0] == "endloop") {
+        b.addPolygon(corners, path, line);
+        corners.clear();
+      }
+    });
+  }
+  weld(b);
+  return b.finish(path, scale);
+}
+
+TriMesh readPly(const fs::path& path, const std::string& text, double scale) {
+  const size_t end = text.find("end_header");
+  if (text.rfind("ply", 0) != 0 || end == std::string::npos)
+    throwBadInput("mesh '" + path.string() + "': not a PLY file (missing 'ply' or 'end_header')");
+  const size_t body = text.find('\n', end) + 1;
+  std::istringstream hs(text.substr(0, end));
+  std::string format;
+  struct Prop {
+    std::string name, type, list_count_type;
+    bool list = false;
+  };
+  struct Element {
+    std::string name;
+    size_t count = 0;
+    std::vector<Prop> props;
+  };
+  std::vector<Element> elems;
+  std::string line;
+  while (std::getline(hs, line)) {
+    std::istringstream ls(line);
+    std::string kw;
+    ls >> kw;
+    if (kw == "format") ls >> format;
+    else if (kw == "element") {
+      Element e;
+      ls >> e.name >> e.count;
+      elems.push_back(e);
+    } else if (kw == "property") {
+      if (elems.empty()) throwBadInput("mesh '" + path.string() + "': PLY property before any element");
+      Prop p;
+      ls >> p.type;
+      if (p.type == "list") {
+        p.list = true;
+        ls >> p.list_count_type >> p.type;
+      }
+      ls >> p.name;
+      elems.back().props.push_back(p);
+    }
+  }
+  const bool ascii = format == "ascii";
+  const bool big = format == "binary_big_endian";
+  if (!ascii && format != "binary_little_endian" && !big)
+    throwBadInput("mesh '" + path.string() + "': unknown PLY format '" + format + "'");
+  size_t pos = body;
+  std::istringstream as(ascii ? text.substr(body) : std::string());
+  auto typeSize = [&](const std::string& t) -> size_t {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+    if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
+    if (t == "double" || t == "float64") return 8;
+    throwBadInput("mesh '" + path.string() + "': unknown PLY type '" + t + "'");
+  };
+  auto readValue = [&](const std::string& t) -> double {
+    if (ascii) {
+      double x;
+      if (!(as >> x)) throwBadInput("mesh '" + path.string() + "': PLY data ends early");
+      return x;
+    }
+    const size_t n = typeSize(t);
+    if (pos + n > text.size()) throwBadInput("mesh '" + path.string() + "': PLY data ends early");
+    unsigned char buf[8];
+    std::memcpy(buf, text.data() + pos, n);
+    pos += n;
+    if (big != (std::endian::native == std::endian::big)) std::reverse(buf, buf + n);
+    if (t == "char" || t == "int8") return static_cast<int8_t>(buf[0]);
+    if (t == "uchar" || t == "uint8") return buf[0];
+    if (t == "short" || t == "int16") { int16_t x; std::memcpy(&x, buf, 2); return x; }
+    if (t == "ushort" || t == "uint16") { uint16_t x; std::memcpy(&x, buf, 2); return x; }
+    if (t == "int" || t == "int32") { int32_t x; std::memcpy(&x, buf, 4); return x; }
+    if (t == "uint" || t == "uint32") { uint32_t x; std::memcpy(&x, buf, 4); return x; }
+    if (t == "float" || t == "float32") { float x; std::memcpy(&x, buf, 4); return x; }
+    double x;
+    std::memcpy(&x, buf, 8);
+    return x;
+  };
+  Builder b;
+  for (const Element& e : elems) {
+    for (size_t k = 0; k < e.count; ++k) {
+      std::array<double, 3> xyz{0, 0, 0};
+      for (const Prop& p : e.props) {
+        if (p.list) {
+          const int n = static_cast<int>(readValue(p.list_count_type));
+          std::vector<int> poly(static_cast<size_t>(std::max(n, 0)));
+          for (int& c : poly) c = static_cast<int>(readValue(p.type));
+          if (e.name == "face" && (p.name == "vertex_indices" || p.name == "vertex_index"))
+            b.addPolygon(poly, path, k);
+        } else {
+          const double x = readValue(p.type);
+          if (e.name == "vertex") {
+            if (p.name == "x") xyz[0] = x;
+            else if (p.name == "y") xyz[1] = x;
+            else if (p.name == "z") xyz[2] = x;
+          }
+        }
+      }
+      if (e.name == "vertex") b.v.push_back(xyz);
+    }
+  }
+  return b.finish(path, scale);
+}
+
+}  // namespace
+
+TriMesh readMesh(const fs::path& path, double scale) {
+  if (!(scale > 0) || !std::isfinite(scale))
+    throwBadInput("mesh '" + path.string() + "': scale must be a positive number, got " + std::to_string(scale));
+  if (!fs::exists(path)) throwBadInput("mesh file '" + path.string() + "' does not exist");
+  const std::string ext = lower(path.extension().string());
+  const std::string text = readFile(path);
+  if (ext == ".obj") return readObj(path, text, scale);
+  if (ext == ".off") return readOff(path, text, scale);
+  if (ext == ".stl") return readStl(path, text, scale);
+  if (ext == ".ply") return readPly(path, text, scale);
+  throwBadInput("mesh '" + path.string() + "': unsupported extension '" + ext +
+                "' (expected .obj, .stl, .ply or .off)");
+}
+
+std::string meshToObj(const TriMesh& m) {
+  std::string out = "# skinbot mesh\n";
+  char buf[128];
+  for (int i = 0; i < m.numVertices(); ++i) {
+    std::snprintf(buf, sizeof buf, "v %.7g %.7g %.7g\n", m.V(i, 0), m.V(i, 1), m.V(i, 2));
+    out += buf;
+  }
+  for (int i = 0; i < m.numFaces(); ++i) {
+    std::snprintf(buf, sizeof buf, "f %d %d %d\n", m.F(i, 0) + 1, m.F(i, 1) + 1, m.F(i, 2) + 1);
+    out += buf;
+  }
+  return out;
+}
+
+std::string meshToBinaryStl(const TriMesh& m, const std::string& header) {
+  std::string out(84 + 50ull * static_cast<size_t>(m.numFaces()), '\0');
+  std::memcpy(out.data(), header.data(), std::min<size_t>(header.size(), 80));
+  const uint32_t n = static_cast<uint32_t>(m.numFaces());
+  std::memcpy(out.data() + 80, &n, 4);
+  for (int t = 0; t < m.numFaces(); ++t) {
+    const Vec3 a = m.V.row(m.F(t, 0)), b = m.V.row(m.F(t, 1)), c = m.V.row(m.F(t, 2));
+    Vec3 nrm = (b - a).cross(c - a);
+    if (nrm.norm() > 0) nrm.normalize();
+    float buf[12];
+    for (int k = 0; k < 3; ++k) {
+      buf[k] = static_cast<float>(nrm[k]);
+      buf[3 + k] = static_cast<float>(a[k]);
+      buf[6 + k] = static_cast<float>(b[k]);
+      buf[9 + k] = static_cast<float>(c[k]);
+    }
+    std::memcpy(out.data() + 84 + 50ull * t, buf, 48);
+  }
+  return out;
+}
+
+void writeMesh(const fs::path& path, const TriMesh& mesh) {
+  const std::string ext = lower(path.extension().string());
+  if (ext == ".obj") writeFileAtomic(path, meshToObj(mesh));
+  else if (ext == ".stl") writeFileAtomic(path, meshToBinaryStl(mesh));
+  else throwBadInput("cannot write mesh '" + path.string() + "': use .obj or .stl");
+}
+
+}  // namespace skinbot::io

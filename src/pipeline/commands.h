@@ -1,0 +1,41 @@
+#pragma once
+/// The skinbot commands as library functions (src/cli only parses arguments).
+/// Each returns the process exit code: 0 ok, 1 a requested check failed, and throws
+/// skinbot::Error for bad input or failures (the CLI maps those to 2).
+#include <string>
+
+namespace skinbot::pipeline {
+
+struct RunArgs {
+  std::string scenario;  ///< scenario TOML
+  std::string out_dir;   ///< run directory; empty: runs/<scenario name>
+};
+/// Runs every stage that exists for the scenario and writes the run directory.
+int runCommand(const RunArgs& args);
+
+struct ShapeArgs {
+  std::string robot;     ///< robot.toml, folder or built-in name
+  std::string out_mesh;  ///< empty: the robot's [body] mesh path
+};
+/// Meshes the robot's implicit body shape; refuses to write a mesh that is not watertight.
+int shapeCommand(const ShapeArgs& args);
+
+struct CheckMeshArgs {
+  std::string mesh;
+  double scale = 1.0;
+};
+/// Prints a mesh report; returns 1 if the mesh is not watertight.
+int checkMeshCommand(const CheckMeshArgs& args);
+
+struct UrdfArgs {
+  std::string robot;
+  std::string out;  ///< empty: stdout
+};
+int urdfCommand(const UrdfArgs& args);
+
+struct ImgdiffArgs {
+  std::string expected, actual, tolerance, out_dir;
+};
+int imgdiffCommand(const ImgdiffArgs& args);
+
+}  // namespace skinbot::pipeline
