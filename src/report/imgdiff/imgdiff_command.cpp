@@ -1,0 +1,152 @@
+#include "report/imgdiff/imgdiff_command.h"
+
+#include <cmath>
+#include <cstdio>
+#include <system_error>
+
+#include "core/error.h"
+#include "io/atomic_file.h"
+
+namespace skinbot::report {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string htmlEscape(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (const char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+std::string sizeText(int w, int h) { return std::to_string(w) + " &times; " + std::to_string(h); }
+
+std::string indexHtml(const DiffResult& r, const std::string& expected_label,
+                      const std::string& actual_label) {
+  const std::string verdict = r.identical          ? "identical"
+                              : r.within_tolerance ? "within tolerance"
+                                                   : "DIFFERENT";
+  const std::string verdict_class = r.within_tolerance ? "ok" : "bad";
+  std::string h;
+  h += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
+  h += "<title>imgdiff: " + verdict + "</title>\n<style>\n";
+  h += "body{font-family:sans-serif;margin:1.5em;color:#222}\n";
+  h += ".ok{color:#197a2b}.bad{color:#b3141b}\n";
+  h += "table.m{border-collapse:collapse;margin:1em 0}\n";
+  h += "table.m td,table.m th{border:1px solid #ccc;padding:.25em .6em;text-align:left}\n";
+  h += ".row{display:flex;gap:1em;flex-wrap:wrap;align-items:flex-start}\n";
+  h += "figure{margin:0}figcaption{font-size:.9em;margin-bottom:.3em;word-break:break-all}\n";
+  h += "img{max-width:32vw;border:1px solid #888;image-rendering:pixelated}\n";
+  h += "</style>\n</head>\n<body>\n";
+  h += "<h1 class=\"" + verdict_class + "\">imgdiff: " + verdict + "</h1>\n";
+  h += "<p>" + htmlEscape(r.summary()) + "</p>\n";
+  h += "<table class=\"m\">\n";
+  auto row = [&h](const std::string& k, const std::string& v) {
+    h += "<tr><th>" + k + "</th><td>" + v + "</td></tr>\n";
+  };
+  row("expected", htmlEscape(expected_label) + " (" + sizeText(r.width, r.height) + ")");
+  row("actual", htmlEscape(actual_label) + " (" + sizeText(r.actual_width, r.actual_height) + ")");
+  if (!r.size_mismatch) {
+    row("differing pixels", std::to_string(r.differing_pixels) + " (" +
+                                fmt("%.4g", 100.0 * r.differing_fraction) + " %; limit " +
+                                fmt("%.4g", 100.0 * r.options.max_diff_fraction) + " %)");
+    row("anti-aliased pixels (ignored)",
+        r.options.detect_antialiasing ? std::to_string(r.antialiased_pixels) : "detection off");
+    row("SSIM (luma)",
+        fmt("%.5f", r.ssim) + (r.options.min_ssim <= -1.0
+                                   ? std::string(" (criterion off)")
+                                   : " (minimum " + fmt("%.5g", r.options.min_ssim) + ")"));
+    row("PSNR", std::isinf(r.psnr_db) ? std::string("infinite") : fmt("%.2f", r.psnr_db) + " dB");
+    row("colour threshold", fmt("%.3g", r.options.threshold) + " (YIQ)");
+  }
+  h += "</table>\n<div class=\"row\">\n";
+  auto figure = [&h](const std::string& file, const std::string& caption) {
+    h += "<figure><figcaption>" + caption + "</figcaption><a href=\"" + file + "\"><img src=\"" +
+         file + "\" alt=\"" + caption + "\"></a></figure>\n";
+  };
+  figure("expected.png", "expected");
+  figure("actual.png", "actual");
+  if (!r.diff_image.empty())
+    figure("diff.png", "diff (red: differs, yellow: anti-aliasing, grey: unchanged)");
+  else
+    h += "<p>No diff image: the sizes differ.</p>\n";
+  h += "</div>\n</body>\n</html>\n";
+  return h;
+}
+
+}  // namespace
+
+void writeDiffArtefacts(const fs::path& out_dir, const Image& expected, const Image& actual,
+                        const DiffResult& result, const std::string& expected_label,
+                        const std::string& actual_label) {
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec)
+    throwIo("cannot create imgdiff report directory '" + out_dir.string() + "': " + ec.message());
+  writePng(out_dir / "expected.png", expected);
+  writePng(out_dir / "actual.png", actual);
+  const fs::path diff = out_dir / "diff.png";
+  if (!result.diff_image.empty()) {
+    writePng(diff, result.diff_image);
+  } else {
+    fs::remove(diff, ec);  // a stale diff.png from an earlier run would mislead
+  }
+  io::writeFileAtomic(out_dir / "index.html", indexHtml(result, expected_label, actual_label));
+}
+
+int runImgdiff(const fs::path& expected, const fs::path& actual, const DiffOptions& options,
+               const std::optional<fs::path>& out_dir, std::ostream& out, ArtefactPolicy policy) {
+  try {
+    for (const auto& [path, role] :
+         {std::pair{&expected, "expected"}, std::pair{&actual, "actual"}}) {
+      std::error_code ec;
+      if (!fs::exists(*path, ec))
+        throwIo(std::string(role) + " image '" + path->string() + "' does not exist");
+    }
+    const Image expected_image = readImage(expected);
+    const Image actual_image = readImage(actual);
+    const DiffResult result = compareImages(expected_image, actual_image, options);
+    out << "imgdiff: " << result.summary() << "\n";
+    if (out_dir && (!result.within_tolerance || policy == ArtefactPolicy::kAlways)) {
+      writeDiffArtefacts(*out_dir, expected_image, actual_image, result, expected.string(),
+                         actual.string());
+      out << "imgdiff: report " << (*out_dir / "index.html").string() << "\n";
+    }
+    return result.within_tolerance ? 0 : 1;
+  } catch (const Error& e) {
+    out << "imgdiff: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {  // e.g. an OpenCV exception on a corrupt file
+    out << "imgdiff: error: comparing '" << expected.string() << "' with '" << actual.string()
+        << "': " << e.what() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace skinbot::report
