@@ -39,6 +39,7 @@ foreach(dir ${TEST_DIRS})
       SKINBOT_GOLDEN_DIR="${SKINBOT_GOLDEN_DIR}"
       SKINBOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       SKINBOT_BINARY="$<TARGET_FILE:skinbot>")
+    target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     add_dependencies(${exe} skinbot)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/deps.cmake)
       include(${CMAKE_CURRENT_SOURCE_DIR}/${dir}/deps.cmake)

@@ -2,7 +2,8 @@
 #include "core/error.h"
 #include "pipeline/commands.h"
 namespace skinbot::pipeline {
-int runCommand(const RunArgs&) { throwInternal("run: not built yet"); }
 int urdfCommand(const UrdfArgs&) { throwInternal("urdf: not built yet"); }
-int imgdiffCommand(const ImgdiffArgs&) { throwInternal("imgdiff: not built yet"); }
+}  // namespace skinbot::pipeline
+namespace skinbot::pipeline {
+int runCommand(const RunArgs&) { throwInternal("run: not built yet"); }
 }  // namespace skinbot::pipeline

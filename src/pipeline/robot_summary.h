@@ -1,0 +1,21 @@
+#pragma once
+/// Machine-readable figures of a robot (summary.json's robot part and the report's tables).
+#include <nlohmann/json.hpp>
+
+#include "design/robot_spec.h"
+#include "mesh/mesh_check.h"
+
+namespace skinbot::pipeline {
+
+/// Figures named plainly: robot, joints (motor joints), links, body surface figures,
+/// weight_kg with its breakdown, motor, skin material. Figures of stages that have not run
+/// (skin_vertices, glue_vertices, per_frame_optimization_s) are null, never guessed.
+nlohmann::json robotSummary(const design::RobotSpec& robot, const mesh::MeshReport& body);
+
+/// One row per motor joint: joint, link, axis (world, at rest), limits (deg), motor, limit (N·m).
+nlohmann::json jointTable(const design::RobotSpec& robot);
+
+/// One row per link: link, parent, mass breakdown (kg), COM (m).
+nlohmann::json linkTable(const design::RobotSpec& robot);
+
+}  // namespace skinbot::pipeline

@@ -1,0 +1,55 @@
+#include "pipeline/scenario.h"
+
+#include <cctype>
+
+#include "core/error.h"
+#include "design/robot_spec.h"
+#include "io/config.h"
+
+namespace skinbot::pipeline {
+
+Scenario loadScenario(const std::filesystem::path& file) {
+  const io::ConfigDoc doc = io::loadToml(file);
+  const io::ConfigSection root(doc);
+  Scenario s;
+  s.file = file;
+  const io::ConfigSection sc = root.section("scenario");
+  s.name = sc.string("name");
+  for (char c : s.name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'))
+      sc.fail("name", "use letters, digits, '_' and '-' only (it names the run directory)");
+  s.description = sc.string("description", "");
+  const std::string robot = sc.string("robot");
+  try {
+    s.robot_file = design::resolveRobotFile(robot, file.parent_path());
+  } catch (const Error& e) {
+    sc.fail("robot", e.what());
+  }
+  sc.finish();
+
+  const io::ConfigSection m = root.section("motion", true);
+  s.motion.gait = m.choice("gait", {"walk", "trot", "stand", "lift_single", "lift_double", "ankle_fold"},
+                           s.motion.gait);
+  s.motion.speed_m_s = m.number("speed_m_s", 0.0, 2.0, s.motion.speed_m_s);
+  s.motion.cycle_s = m.number("cycle_s", 1e-3, 60.0, s.motion.cycle_s);
+  s.motion.cycles = m.integer("cycles", 1, 100, s.motion.cycles);
+  s.motion.step_height_m = m.number("step_height_m", 0.0, 0.5, s.motion.step_height_m);
+  s.motion.timestep_s = m.number("timestep_s", 1e-4, 0.1, s.motion.timestep_s);
+  s.motion.duration_s = m.number("duration_s", 1e-3, 600.0, s.motion.duration_s);
+  m.finish();
+
+  const io::ConfigSection o = root.section("output", true);
+  s.output.renders = o.boolean("renders", s.output.renders);
+  s.output.video = o.boolean("video", s.output.video);
+  s.output.report = o.boolean("report", s.output.report);
+  s.output.width_px = o.integer("width_px", 64, 7680, s.output.width_px);
+  s.output.height_px = o.integer("height_px", 64, 4320, s.output.height_px);
+  s.output.video_s = o.number("video_s", 1.0, 600.0, s.output.video_s);
+  s.output.fps = o.integer("fps", 1, 120, s.output.fps);
+  s.output.msaa_samples = o.integer("msaa_samples", 0, 16, s.output.msaa_samples);
+  o.finish();
+  root.finish();
+  return s;
+}
+
+}  // namespace skinbot::pipeline

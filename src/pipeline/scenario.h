@@ -1,0 +1,44 @@
+#pragma once
+/// A runnable scenario (examples/*.toml): which robot, which motion wish, which outputs.
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace skinbot::pipeline {
+
+/// The motion the user wishes for. Read and validated now; the motion stage consumes it.
+struct MotionWish {
+  std::string gait = "walk";      ///< walk | trot | stand | lift_single | lift_double | ankle_fold
+  double speed_m_s = 0.05;        ///< forward speed, [0, 2]
+  double cycle_s = 2.5;           ///< gait cycle duration, (0, 60]
+  int cycles = 1;                 ///< cycles to plan, [1, 100]
+  double step_height_m = 0.03;    ///< swing foot clearance, [0, 0.5]
+  double timestep_s = 0.005;      ///< frame time step, [1e-4, 0.1]
+  double duration_s = 2.0;        ///< for non-periodic motions (stand, lifts, ankle_fold)
+};
+
+/// What to write into the run directory.
+struct OutputWish {
+  bool renders = true;
+  bool video = true;
+  bool report = true;
+  int width_px = 1280;    ///< [64, 7680]
+  int height_px = 720;    ///< [64, 4320]
+  double video_s = 6.0;   ///< turntable length until motion exists, [1, 600]
+  int fps = 30;           ///< [1, 120]
+  int msaa_samples = 4;   ///< [0, 16]
+};
+
+struct Scenario {
+  std::filesystem::path file;
+  std::string name, description;
+  std::filesystem::path robot_file;  ///< resolved robot.toml
+  MotionWish motion;
+  OutputWish output;
+};
+
+/// Loads and validates a scenario; errors name the file, line and key. The robot
+/// reference is resolved (path relative to the scenario, or a built-in robot name).
+Scenario loadScenario(const std::filesystem::path& file);
+
+}  // namespace skinbot::pipeline
