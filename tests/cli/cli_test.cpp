@@ -1,0 +1,195 @@
+// End-to-end tests of the skinbot command: exit codes, run directory, bad input.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string output;
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(SKINBOT_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string shell(const std::string& cmd) {
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  pclose(p);
+  return out;
+}
+
+fs::path freshDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("skinbot_cli_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void write(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
+
+/// A small beetle scenario (low resolution, 2 s video) so the test stays quick.
+std::string smallScenario(const std::string& robot, const std::string& extra_output = "") {
+  return "[scenario]\nname = \"small\"\nrobot = \"" + robot +
+         "\"\n[motion]\ngait = \"walk\"\nspeed_m_s = 0.05\n[output]\nwidth_px = 320\nheight_px = 180\n"
+         "video_s = 2.0\nfps = 15\n" + extra_output;
+}
+
+}  // namespace
+
+TEST(Cli, HelpAndUnknownCommand) {
+  Result r = run("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.output.find("run"), std::string::npos);
+  EXPECT_NE(r.output.find("imgdiff"), std::string::npos);
+  EXPECT_EQ(run("run --help").code, 0);
+  EXPECT_EQ(run("frobnicate").code, 2);
+}
+
+TEST(Cli, RunWritesACompleteRunDirectory) {
+  const fs::path d = freshDir("run");
+  write(d / "s.toml", smallScenario("beetle"));
+  const fs::path out = d / "out";
+  const Result r = run("run " + (d / "s.toml").string() + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"summary.json", "report.pdf", "renders/front.png", "renders/side.png", "renders/top.png",
+                        "renders/perspective.png", "video/turntable.mp4", "robot/beetle.urdf", "robot/body.stl",
+                        "log.txt", "scenario.toml"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << "left a temporary " << e.path();
+
+  std::ifstream in(out / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["robot"], "beetle");
+  EXPECT_EQ(s["joints"], 12);
+  EXPECT_NEAR(s["weight_kg"].get<double>(), 3.9, 1e-6);
+  EXPECT_TRUE(s.contains("skin_vertices"));
+  EXPECT_TRUE(s["skin_vertices"].is_null()) << "no tetrahedral skin yet: must not be faked";
+  EXPECT_FALSE(s["gl_renderer"].get<std::string>().empty());
+  EXPECT_GT(s["body_surface_vertices"].get<int>(), 1000);
+
+  // PDF: at least two pages, the summary table text is extractable.
+  const std::string info = shell("pdfinfo " + (out / "report.pdf").string());
+  const auto pages = info.find("Pages:");
+  ASSERT_NE(pages, std::string::npos) << info;
+  EXPECT_GE(std::stoi(info.substr(pages + 6)), 2);
+  const std::string text = shell("pdftotext -layout " + (out / "report.pdf").string() + " -");
+  EXPECT_NE(text.find("beetle"), std::string::npos);
+  EXPECT_NE(text.find("3.9"), std::string::npos) << "weight in the summary table";
+  EXPECT_NE(text.find("12"), std::string::npos) << "motor joints in the summary table";
+
+  // Video: H.264, the requested size and frame count.
+  const std::string probe = shell("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+                                  "stream=codec_name,width,height,nb_read_frames,pix_fmt -of default=nw=1 " +
+                                  (out / "video/turntable.mp4").string());
+  EXPECT_NE(probe.find("codec_name=h264"), std::string::npos) << probe;
+  EXPECT_NE(probe.find("width=320"), std::string::npos) << probe;
+  EXPECT_NE(probe.find("nb_read_frames=30"), std::string::npos) << probe;
+  EXPECT_NE(probe.find("pix_fmt=yuv420p"), std::string::npos) << probe;
+}
+
+TEST(Cli, SameInputGivesIdenticalRenders) {
+  const fs::path d = freshDir("determinism");
+  write(d / "s.toml", smallScenario("beetle", "video = false\nreport = false\n"));
+  ASSERT_EQ(run("run " + (d / "s.toml").string() + " --out " + (d / "a").string()).code, 0);
+  ASSERT_EQ(run("run " + (d / "s.toml").string() + " --out " + (d / "b").string()).code, 0);
+  for (const char* v : {"front", "side", "top", "perspective"}) {
+    const std::string a = (d / "a/renders" / (std::string(v) + ".png")).string();
+    const std::string b = (d / "b/renders" / (std::string(v) + ".png")).string();
+    EXPECT_EQ(shell("cmp " + a + " " + b), "") << v << " differs between runs";
+  }
+}
+
+TEST(Cli, WrongTypedKeyExitsTwoNamesTheKeyAndWritesNothing) {
+  const fs::path d = freshDir("badkey");
+  std::string s = smallScenario("beetle");
+  s.replace(s.find("speed_m_s = 0.05"), 16, "speed_m_s = \"fast\"");
+  write(d / "s.toml", s);
+  const Result r = run("run " + (d / "s.toml").string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("motion.speed_m_s"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("expected a number"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "out"));
+}
+
+TEST(Cli, UnknownKeyAndMissingMeshExitTwoAndWriteNothing) {
+  const fs::path d = freshDir("missing");
+  write(d / "typo.toml", smallScenario("beetle") + "widht_px = 3\n");
+  Result r = run("run " + (d / "typo.toml").string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("output.widht_px"), std::string::npos) << r.output;
+
+  // A robot whose body mesh file does not exist.
+  const fs::path robot_dir = d / "robot";
+  fs::create_directories(robot_dir);
+  std::ifstream in(fs::path(SKINBOT_SOURCE_DIR) / "robots/beetle/robot.toml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string robot = ss.str();
+  robot.replace(robot.find("mesh = \"body.obj\""), 17, "mesh = \"no_such_body.obj\"");
+  robot.replace(robot.find("shape = \"shape.toml\"\n"), 21, "");
+  write(robot_dir / "robot.toml", robot);
+  write(d / "s.toml", smallScenario((robot_dir / "robot.toml").string()));
+  r = run("run " + (d / "s.toml").string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("no_such_body.obj"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "out"));
+}
+
+TEST(Cli, CheckMeshAndShapeCommands) {
+  const fs::path d = freshDir("mesh");
+  Result r = run("check-mesh " + (fs::path(SKINBOT_SOURCE_DIR) / "robots/beetle/body.obj").string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("watertight"), std::string::npos);
+  write(d / "open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  r = run("check-mesh " + (d / "open.obj").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.output.find("open boundary of 3 edges"), std::string::npos) << r.output;
+  r = run("shape beetle --out " + (d / "b.obj").string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(d / "b.obj"));
+}
+
+TEST(Cli, ImgdiffExitCodes) {
+  const fs::path d = freshDir("imgdiff");
+  write(d / "s.toml", smallScenario("beetle", "video = false\nreport = false\n"));
+  ASSERT_EQ(run("run " + (d / "s.toml").string() + " --out " + (d / "a").string()).code, 0);
+  const std::string png = (d / "a/renders/front.png").string();
+  EXPECT_EQ(run("imgdiff " + png + " " + png).code, 0);
+  EXPECT_EQ(run("imgdiff " + png + " " + (d / "missing.png").string()).code, 2);
+  EXPECT_EQ(run("imgdiff " + png + " " + (d / "a/renders/top.png").string() + " --out " + (d / "diff").string()).code, 1);
+  EXPECT_TRUE(fs::exists(d / "diff/diff.png"));
+  EXPECT_TRUE(fs::exists(d / "diff/index.html"));
+  EXPECT_EQ(run("imgdiff " + png + " " + png + " --tolerance bogus").code, 2);
+}
+
+TEST(Cli, UrdfCommandWritesTheSkeleton) {
+  const fs::path d = freshDir("urdf");
+  const Result r = run("urdf lizard --out " + (d / "lizard.urdf").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(d / "lizard.urdf");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string u = ss.str();
+  size_t joints = 0;
+  for (size_t p = u.find("<joint "); p != std::string::npos; p = u.find("<joint ", p + 1)) ++joints;
+  EXPECT_EQ(joints, 17u);
+}
