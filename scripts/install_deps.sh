@@ -15,7 +15,7 @@ PACKAGES=(
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev libkainjow-mustache-dev nlohmann-json3-dev
-  libmujoco-dev libqhull-dev
+  libmujoco-dev libqhull-dev libexpat1-dev
   libbullet-dev
   ffmpeg poppler-utils
 )

@@ -28,6 +28,9 @@ struct Link {
   double upper_rad = 3.14159265358979;
   double damping_nms = 0.0;      ///< viscous joint damping (N·m·s/rad), >= 0
   double torque_limit_nm = 0.0;  ///< motor torque limit |tau| <= this (N·m); 0 = passive
+  /// Joint speed limit |qdot| <= this (rad/s), > 0. Default: an MG995R servo's no-load speed
+  /// (about 0.17 s per 60 degrees at 6 V). Written to the URDF's <limit velocity=...>.
+  double velocity_limit_rps = 6.16;
   /// Inertial properties in the link frame L (the joint frame rotated by the joint angle).
   double mass_kg = 0.0;                 ///< > 0
   Vec3 p_LCom = Vec3::Zero();           ///< centre of mass in L (m)

@@ -1,0 +1,14 @@
+# One Google Benchmark executable per tests/bench/bench_*.cpp (named after the file), linked to
+# skinbot_lib and benchmark::benchmark, with tests/ on the include path for shared fixtures.
+# Extra dependencies of bench_<name>.cpp go in bench_<name>.deps.cmake (target name: ${exe}).
+# Benchmarks report times; they never gate CI on an absolute time.
+file(GLOB SKINBOT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${SKINBOT_BENCH_SOURCES})
+  get_filename_component(exe ${src} NAME_WE)
+  add_executable(${exe} ${src})
+  target_link_libraries(${exe} PRIVATE skinbot_lib benchmark::benchmark)
+  target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${exe}.deps.cmake)
+    include(${CMAKE_CURRENT_SOURCE_DIR}/${exe}.deps.cmake)
+  endif()
+endforeach()
