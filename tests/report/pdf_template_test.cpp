@@ -91,7 +91,16 @@ TEST(PdfTemplate, EscapingProtectsTheMarkupNotHtml) {
   ASSERT_NE(para, nullptr);
   EXPECT_EQ(plainText(para->text), "# not a heading");
   EXPECT_EQ(plainText(escapeMarkup("2*3 **x**")), "2*3 **x**");
+  for (const std::string v : {"Table: not a caption", "\\pagebreak", "- not a bullet", "[[plot:x]]",
+                              "![a](b.png)", "::: cover", "`x` \\ y"}) {
+    const Markup one = parseMarkup({{escapeMarkup(v), 1}}, "t");
+    ASSERT_EQ(one.blocks.size(), 1u) << v;
+    const auto* q = std::get_if<Paragraph>(&one.blocks[0].content);
+    ASSERT_NE(q, nullptr) << v;
+    EXPECT_EQ(plainText(q->text), v);
+  }
   EXPECT_EQ(renderTemplate("{{{head}}}", d), "# not a heading");  // triple: raw markup
+  EXPECT_EQ(escapeMarkup("two\n# lines"), "two\n\\# lines");
 }
 
 TEST(PdfTemplate, LinesKnowTheirTemplateLine) {

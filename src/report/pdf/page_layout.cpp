@@ -5,6 +5,7 @@
 #include <regex>
 
 #include "core/error.h"
+#include "report/pdf/table_columns.h"
 #include "report/pdf/text_wrap.h"
 
 namespace skinbot::report {
@@ -205,36 +206,28 @@ class Layouter {
     const size_t nc = t.header.size();
     const double fs = st_.body_size * 0.9, clh = fs * 1.3, px = 5.0, py = 3.2;
     const Face head_face{fs, true, kInk}, body_face{fs, false, kInk};
-    std::vector<double> nat(nc, 0.0), mn(nc, 0.0);
-    auto measureCell = [&](const std::string& cell, const Face& f, size_t c) {
+    std::vector<ColumnExtent> ext(nc);
+    auto measureCell = [&](const std::string& cell, const Face& f, size_t c, double* natural) {
       double total = 0.0;
       for (const InlineWord& wd : words(cell, f)) {
-        mn[c] = std::max(mn[c], wd.w);
+        ext[c].word = std::max(ext[c].word, wd.w + 2 * px);
         total += wd.w + (wd.space_before ? w(" ", wd.font, f.size) : 0.0);
       }
-      nat[c] = std::max(nat[c], total);
+      *natural = std::max(*natural, total + 2 * px);
     };
-    for (size_t c = 0; c < nc; ++c) measureCell(t.header[c], head_face, c);
+    for (size_t c = 0; c < nc; ++c) measureCell(t.header[c], head_face, c, &ext[c].header);
     for (const auto& row : t.rows)
-      for (size_t c = 0; c < nc; ++c) measureCell(row[c], body_face, c);
-    double sum_nat = 0, sum_min = 0;
+      for (size_t c = 0; c < nc; ++c) measureCell(row[c], body_face, c, &ext[c].body);
     for (size_t c = 0; c < nc; ++c) {
-      nat[c] += 2 * px;
-      mn[c] += 2 * px;
-      sum_nat += nat[c];
-      sum_min += mn[c];
+      // Narrowest width that keeps the header on two lines (bisection on the wrap).
+      double lo = ext[c].word, hi = std::max(ext[c].word, ext[c].header);
+      for (int it = 0; it < 24 && hi - lo > 0.25; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (wrap(t.header[c], head_face, mid - 2 * px).size() <= 2 ? hi : lo) = mid;
+      }
+      ext[c].header_two_lines = hi;
     }
-    std::vector<double> cw(nc);
-    if (sum_nat <= width_) {
-      // Fits on one line per cell: stretch to the text width unless the table is small.
-      const double f = sum_nat >= 0.5 * width_ ? width_ / sum_nat : 1.0;
-      for (size_t c = 0; c < nc; ++c) cw[c] = nat[c] * f;
-    } else if (sum_min <= width_) {
-      const double f = (width_ - sum_min) / std::max(1e-9, sum_nat - sum_min);
-      for (size_t c = 0; c < nc; ++c) cw[c] = mn[c] + (nat[c] - mn[c]) * f;
-    } else {
-      for (size_t c = 0; c < nc; ++c) cw[c] = mn[c] * width_ / sum_min;
-    }
+    const std::vector<double> cw = tableColumnWidths(ext, width_);
     std::vector<ColumnAlign> align = t.align;
     align.resize(nc, ColumnAlign::kAuto);
     for (size_t c = 0; c < nc; ++c) {
@@ -269,11 +262,13 @@ class Layouter {
     std::vector<Row> rows;
     for (const auto& cells : t.rows) rows.push_back(makeRow(cells, body_face));
 
-    auto drawRow = [&](const Row& r, const Face& f, std::optional<Rgb> fill) {
+    // Header cells sit on the bottom line of the header row, body cells at the top.
+    auto drawRow = [&](const Row& r, const Face& f, std::optional<Rgb> fill, bool bottom_align) {
       if (fill) ops().push_back(RectOp{{left_, y_, table_w, r.h}, fill, std::nullopt, 0});
       double x = left_;
       for (size_t c = 0; c < nc; ++c) {
         double ly = y_ + py;
+        if (bottom_align) ly = y_ + r.h - py - static_cast<double>(r.cells[c].size()) * clh;
         for (const TextLine& L : r.cells[c]) {
           const double inner = cw[c] - 2 * px;
           if (align[c] == ColumnAlign::kLeft)
@@ -291,12 +286,12 @@ class Layouter {
     };
     auto drawHeader = [&]() {
       rule(0.9);
-      drawRow(header, head_face, kHeaderFill);
+      drawRow(header, head_face, kHeaderFill, true);
       rule(0.5);
     };
 
     std::vector<TextLine> caption_lines;
-    const Face cap_face{fs, false, kInk};
+    const Face cap_face{fs, false, kMuted};
     if (!t.caption.empty()) {
       ++tables_;
       caption_lines =
@@ -317,7 +312,7 @@ class Layouter {
         newPage();
         drawHeader();
       }
-      drawRow(rows[i], body_face, i % 2 == 1 ? std::optional<Rgb>(kZebra) : std::nullopt);
+      drawRow(rows[i], body_face, i % 2 == 1 ? std::optional<Rgb>(kZebra) : std::nullopt, false);
     }
     rule(0.9);
     y_ += 0.9 * lh_;

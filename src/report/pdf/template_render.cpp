@@ -139,16 +139,27 @@ std::vector<MarkupLine> splitPlain(const std::string& s) {
 std::string escapeMarkup(std::string_view value) {
   std::string out;
   out.reserve(value.size() + 4);
-  static constexpr std::string_view kBlockStarts[] = {"# ", "## ", "### ",   "- ",         "![",
-                                                      "[[", ":::", "Table:", "\\pagebreak"};
-  bool lead = false;
-  for (std::string_view s : kBlockStarts)
-    if (value.substr(0, s.size()) == s) lead = true;
-  if (lead && value[0] != '\\') out += '\\';
-  for (char c : value) {
-    if (c == '\\' || c == '|' || c == '*' || c == '`' || c == kMark) out += '\\';
-    if (c == kMark) continue;  // never let data forge a line marker
-    out += c;
+  static constexpr std::string_view kBlockStarts[] = {"# ", "## ", "### ", "- ", "![", "[[", ":::"};
+  size_t start = 0;  // each line of a multi-line value is escaped as a value of its own
+  while (start <= value.size()) {
+    const size_t nl = value.find('\n', start);
+    const std::string_view line =
+        value.substr(start, nl == std::string_view::npos ? std::string_view::npos : nl - start);
+    for (std::string_view s : kBlockStarts)
+      if (line.substr(0, s.size()) == s) {
+        out += '\\';
+        break;
+      }
+    for (size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i];
+      if (c == kMark) continue;  // never let data forge a line marker
+      if (c == '\\' || c == '|' || c == '*' || c == '`') out += '\\';
+      if (i == 5 && c == ':' && line.substr(0, 5) == "Table") out += '\\';  // not a caption
+      out += c;
+    }
+    if (nl == std::string_view::npos) break;
+    out += '\n';
+    start = nl + 1;
   }
   return out;
 }

@@ -38,9 +38,10 @@ std::vector<MarkupLine> renderTemplateLines(std::string_view template_text,
 std::string renderTemplate(std::string_view template_text, const nlohmann::json& data,
                            std::string_view template_name = "template");
 
-/// The escape used for {{x}}: backslash before '\\', '|', '*' and '`' anywhere, and before
-/// the first character when the value would otherwise start a block ("# ", "- ", "![",
-/// "[[", ":::", "Table:"). The markup parser removes the backslashes.
+/// The escape used for {{x}}: backslash before '\\', '|', '*' and '`' anywhere, before the
+/// first character when the value would otherwise start a block ("# ", "- ", "![", "[[",
+/// ":::"), and before the colon of a leading "Table:"; each line of a multi-line value is
+/// treated so. The markup parser removes the backslashes.
 std::string escapeMarkup(std::string_view value);
 
 }  // namespace skinbot::report
