@@ -83,7 +83,8 @@ class Layouter {
     return wrapInline(markup, face.bold, face.size, max_w, measure_);
   }
 
-  /// Emits one wrapped line with its top at y; `align_w` > 0 centres it in that width.
+  /// Emits one wrapped line with its top at `line_top`; `centre_in` > 0 centres it in that
+  /// width (or right-aligns it there when `right`).
   void emitLine(const TextLine& L, double x0, double line_top, const Face& face, double lh,
                 double centre_in = 0.0, bool right = false) {
     double dx = 0.0;
@@ -114,6 +115,7 @@ class Layouter {
         std::holds_alternative<BulletList>(b->content))
       return 2 * lh_;
     if (std::holds_alternative<Table>(b->content)) return 4 * lh_;
+    if (std::holds_alternative<Heading>(b->content)) return 4 * lh_;
     if (const auto* f = std::get_if<FigureRow>(&b->content)) return figureRowHeight(*f);
     if (const auto* p = std::get_if<PlotRef>(&b->content)) return plotHeight(*p) + 2 * lh_;
     return 0.0;
@@ -498,7 +500,9 @@ class Layouter {
       const double hy = st_.margin_top - 26;
       if (!title_.empty())
         p.ops.push_back(TextOp{{left_, hy}, title_, PdfFont::kRegular, fs, kMuted});
-      if (!page_sections_[i].empty()) {
+      const double title_w = w(title_, PdfFont::kRegular, fs);
+      if (!page_sections_[i].empty() &&
+          title_w + w(page_sections_[i], PdfFont::kRegular, fs) + 24 <= width_) {
         const std::string& s = page_sections_[i];
         p.ops.push_back(
             TextOp{{right - w(s, PdfFont::kRegular, fs), hy}, s, PdfFont::kRegular, fs, kMuted});
