@@ -6,8 +6,10 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,12 +23,40 @@ namespace skinbot::report::video {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path testDir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("skinbot_video_test_" + std::to_string(::getpid())) / name;
-  fs::create_directories(d);
-  return d;
-}
+/// Gives each test a fresh scratch directory under the system temp dir and removes it after.
+class VideoWriterTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::temp_directory_path() / ("skinbot_video_test_" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+  fs::path testDir(const std::string& name) {
+    const fs::path d = root_ / name;
+    fs::create_directories(d);
+    return d;
+  }
+  fs::path root_;
+};
+
+/// Sets an environment variable for one scope.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    ::setenv(name, value, 1);
+  }
+  ~ScopedEnv() {
+    if (old_)
+      ::setenv(name_, old_->c_str(), 1);
+    else
+      ::unsetenv(name_);
+  }
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
 
 /// Types of the top-level MP4 boxes in file order.
 std::vector<std::string> topLevelBoxes(const fs::path& path) {
@@ -66,7 +96,7 @@ Image movingFrame(int w, int h, int t) {
   return img;
 }
 
-TEST(VideoWriter, WritesH264Yuv420pWithFaststart) {
+TEST_F(VideoWriterTest, WritesH264Yuv420pWithFaststart) {
   const fs::path out = testDir("h264") / "clip.mp4";
   VideoWriter writer;
   writer.open(out, 1280, 720, 30.0);
@@ -98,7 +128,7 @@ TEST(VideoWriter, WritesH264Yuv420pWithFaststart) {
   EXPECT_LT(moov - boxes.begin(), mdat - boxes.begin()) << "'moov' must precede 'mdat'";
 }
 
-TEST(VideoWriter, OddSizeIsPaddedToEvenNotCropped) {
+TEST_F(VideoWriterTest, OddSizeIsPaddedToEvenNotCropped) {
   const fs::path dir = testDir("odd");
   const fs::path out = dir / "odd.mp4";
   // Grey frame whose last column is red and last row blue: both must survive encoding.
@@ -140,7 +170,7 @@ TEST(VideoWriter, OddSizeIsPaddedToEvenNotCropped) {
   EXPECT_NEAR(grey[1], 128, 6);
 }
 
-TEST(VideoWriter, RejectsWrongFrameSizesAndEmptyVideos) {
+TEST_F(VideoWriterTest, RejectsWrongFrameSizesAndEmptyVideos) {
   const fs::path dir = testDir("errors");
   VideoWriter writer;
   writer.open(dir / "a.mp4", 64, 48, 25.0);
@@ -163,7 +193,25 @@ TEST(VideoWriter, RejectsWrongFrameSizesAndEmptyVideos) {
   EXPECT_THROW(probeVideo(dir / "missing.mp4"), Error);
 }
 
-TEST(VideoWriter, DestructorFinishesTheFile) {
+TEST_F(VideoWriterTest, WithoutFfmpegKeepsThePlayableFile) {
+  const fs::path out = testDir("no_ffmpeg") / "plain.mp4";
+  {
+    const ScopedEnv no_path("PATH", "/nonexistent-skinbot-test-dir");  // ffmpeg cannot be found
+    VideoWriter writer;
+    writer.open(out, 64, 48, 10.0);
+    for (int t = 0; t < 10; ++t) writer.addFrame(movingFrame(64, 48, t));
+    writer.close();
+  }
+  ASSERT_TRUE(fs::exists(out));
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(out.parent_path())) files += e.is_regular_file();
+  EXPECT_EQ(files, 1);
+  const VideoInfo info = probeVideo(out);
+  EXPECT_EQ(info.codec_name, "h264");
+  EXPECT_EQ(info.nb_frames, 10);
+}
+
+TEST_F(VideoWriterTest, DestructorFinishesTheFile) {
   const fs::path out = testDir("dtor") / "d.mp4";
   {
     VideoWriter writer;
