@@ -38,9 +38,10 @@ json robotSummary(const design::RobotSpec& r, const mesh::MeshReport& body) {
   j["per_frame_optimization_s"] = nullptr;  // motion stage
   j["body_surface_vertices"] = body.vertices;
   j["body_surface_faces"] = body.faces;
-  j["body_size_m"] = {round6(body.bbox_max.x() - body.bbox_min.x()), round6(body.bbox_max.y() - body.bbox_min.y()),
-                      round6(body.bbox_max.z() - body.bbox_min.z())};
-  j["body_area_m2"] = round6(body.area_m2);
+  auto r3 = [](double x) { return std::round(x * 1e3) / 1e3; };
+  j["body_size_m"] = {r3(body.bbox_max.x() - body.bbox_min.x()), r3(body.bbox_max.y() - body.bbox_min.y()),
+                      r3(body.bbox_max.z() - body.bbox_min.z())};
+  j["body_area_m2"] = std::round(body.area_m2 * 1e4) / 1e4;
   j["body_volume_m3"] = round6(body.signed_volume_m3);
   j["body_watertight"] = body.watertight();
   j["weight_kg"] = round6(r.skeletonMassKg() + r.skin_mass_estimate_kg);
@@ -79,7 +80,7 @@ json jointTable(const design::RobotSpec& r) {
     char lo[32], hi[32];
     std::snprintf(lo, sizeof lo, "%.0f", l.lower_rad * kDeg);
     std::snprintf(hi, sizeof hi, "%.0f", l.upper_rad * kDeg);
-    rows.push_back({{"joint", l.joint_name},
+    rows.push_back({{"name", l.joint_name},
                     {"link", l.name},
                     {"parent", r.links[static_cast<size_t>(l.parent)].name},
                     {"axis", axisName(l.axis_W)},

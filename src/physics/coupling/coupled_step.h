@@ -1,0 +1,46 @@
+#pragma once
+/// One time step of the two-way coupled skinned robot (DESIGN.md "Coupling", "Contact").
+///
+/// Unknowns: the skeleton's tangent step w = dt v+ (semi-implicit: M, h and the glue Jacobian
+/// at the start of the step) and the skin positions x+ (backward Euler). The glue constraint
+/// C(q, x) = R(q) r + t(q) - x_c = 0 is eliminated rather than kept with Lagrange multipliers:
+/// glue dofs follow the linearized skeleton, x_c = C0 + J w, which gives the same dq, du and
+/// lambda as the KKT system of DESIGN.md (lambda = the skin potential's gradient at the glue
+/// dofs) while the Schur complement needs only nv right-hand sides instead of 3 #glue. The
+/// combined potential
+///   Phi(w, x) = |w - dt v|^2_M / (2 dt^2) + w^T D w / (2 dt) + (h - tau)^T w + E_skin(x)
+/// (plus the implicit servo springs) is minimized by Newton with a backtracking line search.
+/// Ground contact: active-set rounds (seed paper): stick vertices are held (x, y at their
+/// anchor, z on the ground), sliding ones held in z with Coulomb friction mu f_n against the
+/// slip, breaking ones released; at most contact.max_rounds re-solves. After the solve the glue
+/// vertices are projected onto R(q+) r + t(q+), so the constraint drift does not accumulate.
+#include "core/types.h"
+#include "physics/coupling/coupled_data.h"
+#include "physics/coupling/coupled_model.h"
+#include "physics/fem/fem_data.h"
+
+namespace skinbot::physics::coupling {
+
+/// Actuation for one step; every vector has one entry per joint (model.skeleton.numJoints()).
+struct Actuation {
+  std::vector<JointDrive> drive;  ///< per joint; empty = all kTorque
+  VecX torque_nm;                 ///< kTorque joints (N·m); empty = zero
+  VecX target_rad;                ///< kServo / kImposed joints: angle at the end of the step
+};
+
+/// Advances data by model.timestep_s. Throws Error(kBadInput) on size mismatches and
+/// Error(kNumerical) (the state is left unchanged) when the step produces non-finite values or
+/// inverts a skin tetrahedron that the line search cannot avoid.
+CoupledStepReport coupledStep(const CoupledModel& model, CoupledData& data, const Actuation& act,
+                              const fem::NewtonOptions& newton = {});
+
+/// Total mechanical energy (J): skeleton kinetic + gravity, skin kinetic + elastic + gravity.
+double totalEnergy(const CoupledModel& model, CoupledData& data);
+
+/// Total linear momentum (kg·m/s) and angular momentum about the world origin (kg·m²/s).
+void totalMomentum(const CoupledModel& model, CoupledData& data, Vec3& linear, Vec3& angular);
+
+/// Glue points R(q) r + t(q) of every glue vertex at configuration q (3 #glue, m).
+VecX gluePoints(const CoupledModel& model, CoupledData& data, const Eigen::Ref<const VecX>& q);
+
+}  // namespace skinbot::physics::coupling

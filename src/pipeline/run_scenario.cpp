@@ -1,0 +1,233 @@
+// skinbot run: every stage that exists, into one run directory.
+//
+// Order: validate everything (scenario, robot, body mesh) before the run directory is
+// touched, so bad input writes nothing; then stages write their files atomically, and
+// summary.json is written last (also when a later stage fails, with the failure named).
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "core/build_config.h"
+#include "core/error.h"
+#include "core/log.h"
+#include "core/timer.h"
+#include "design/robot_spec.h"
+#include "io/atomic_file.h"
+#include "io/mesh_io.h"
+#include "io/urdf_writer.h"
+#include "mesh/mesh_check.h"
+#include "pipeline/commands.h"
+#include "pipeline/robot_summary.h"
+#include "pipeline/scenario.h"
+#include "report/image.h"
+#include "report/pdf/pdf_writer.h"
+#include "report/render/renderer.h"
+#include "report/robot_scene.h"
+#include "report/video/video_writer.h"
+
+namespace skinbot::pipeline {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct View {
+  const char* name;
+  const char* caption;
+  report::render::CameraPreset preset;
+};
+constexpr View kViews[] = {
+    {"perspective", "Three-quarter view: translucent skin over the skeleton (servos in orange).",
+     report::render::CameraPreset::kPerspective},
+    {"front", "Front view (orthographic).", report::render::CameraPreset::kFront},
+    {"side", "Side view from the robot's right (orthographic).", report::render::CameraPreset::kSide},
+    {"top", "Top view (orthographic).", report::render::CameraPreset::kTop},
+};
+
+std::string today() {
+  // SOURCE_DATE_EPOCH (reproducible builds) fixes the date for deterministic reports.
+  std::time_t t = std::time(nullptr);
+  if (const char* e = std::getenv("SOURCE_DATE_EPOCH"); e && *e) t = static_cast<std::time_t>(std::atoll(e));
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d", std::gmtime(&t));
+  return buf;
+}
+
+/// Turntable camera: orbit at the perspective preset's distance and elevation.
+report::render::Camera orbitCamera(const report::render::Camera& base, double angle_rad) {
+  report::render::Camera c = base;
+  const Vec3 d = base.eye_W - base.target_W;
+  const double r = std::hypot(d.x(), d.y());
+  const double a0 = std::atan2(d.y(), d.x());
+  c.eye_W = base.target_W + Vec3(r * std::cos(a0 + angle_rad), r * std::sin(a0 + angle_rad), d.z());
+  return c;
+}
+
+}  // namespace
+
+int runCommand(const RunArgs& args) {
+  StageTimes times;
+  const double t_start = nowSeconds();
+
+  // ---- validate all input before writing anything ----
+  const Scenario sc = loadScenario(args.scenario);
+  const design::RobotSpec robot = design::loadRobot(sc.robot_file);
+  const mesh::MeshReport body_report = mesh::checkMesh(robot.body_mesh);
+  if (!body_report.watertight()) {
+    std::string why;
+    for (const auto& p : body_report.problems()) why += (why.empty() ? "" : "; ") + p;
+    throwBadInput("body mesh '" + robot.body.mesh.string() + "' of robot '" + robot.name +
+                  "' is not watertight: " + why);
+  }
+  const fs::path out = args.out_dir.empty() ? fs::path("runs") / sc.name : fs::path(args.out_dir);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throwIo("cannot create run directory '" + out.string() + "': " + ec.message());
+  const fs::path log_path = out / "log.txt";
+  fs::remove(log_path, ec);
+  log::setFileSink(log_path.string());
+  log::info("skinbot " + std::string(build::kVersion) + ": scenario '" + sc.name + "' (" + sc.file.string() +
+            "), robot '" + robot.name + "' (" + robot.file.string() + ")");
+
+  json summary;
+  summary["skinbot_version"] = build::kVersion;
+  summary["scenario"] = sc.name;
+  summary["scenario_file"] = fs::absolute(sc.file).lexically_normal().string();
+  summary["robot_file"] = fs::absolute(robot.file).lexically_normal().string();
+  summary.update(robotSummary(robot, body_report));
+  summary["motion_wish"] = {{"gait", sc.motion.gait},       {"speed_m_s", sc.motion.speed_m_s},
+                            {"cycle_s", sc.motion.cycle_s}, {"cycles", sc.motion.cycles},
+                            {"step_height_m", sc.motion.step_height_m},
+                            {"timestep_s", sc.motion.timestep_s}};
+  json stages_run = json::array(), stages_missing = json::array();
+  json outputs = json::object();
+
+  io::writeFileAtomic(out / "scenario.toml", io::readFile(sc.file));
+
+  // ---- robot files: URDF of the skeleton, body surface ----
+  {
+    ScopedStage st(times, "robot_files");
+    const auto model = design::toMultibodyModel(robot);
+    io::writeFileAtomic(out / "robot" / (robot.name + ".urdf"), io::toUrdf(model, robot.name));
+    io::writeMesh(out / "robot" / "body.stl", robot.body_mesh);
+    outputs["urdf"] = "robot/" + robot.name + ".urdf";
+    outputs["body_stl"] = "robot/body.stl";
+    stages_run.push_back("robot");
+  }
+
+  // ---- renders ----
+  const auto body = std::make_shared<const TriMesh>(robot.body_mesh);
+  const report::render::Scene scene = report::restPoseScene(robot, body);
+  std::unique_ptr<report::render::Renderer> renderer;
+  json views = json::array();
+  if (sc.output.renders || sc.output.video || sc.output.report) {
+    ScopedStage st(times, "render");
+    report::render::RenderOptions ro;
+    ro.width = sc.output.width_px;
+    ro.height = sc.output.height_px;
+    ro.msaa_samples = sc.output.msaa_samples;
+    renderer = std::make_unique<report::render::Renderer>(ro);
+    summary["gl_renderer"] = renderer->glRenderer();
+    summary["gl_version"] = renderer->glVersion();
+    const double aspect = static_cast<double>(ro.width) / ro.height;
+    const auto bounds = report::render::sceneBounds(scene);
+    for (const View& v : kViews) {
+      const auto cam = report::render::cameraPreset(v.preset, bounds, aspect);
+      const report::Image img = renderer->render(scene, cam);
+      const std::string rel = std::string("renders/") + v.name + ".png";
+      report::writePng(out / rel, img);
+      views.push_back({{"name", v.name}, {"path", rel}, {"caption", v.caption}});
+      log::info("rendered " + rel + " in " + std::to_string(renderer->lastStats().seconds) + " s");
+    }
+    outputs["renders"] = views;
+    stages_run.push_back("render");
+  }
+
+  // ---- video: a turntable of the robot until motion exists ----
+  if (sc.output.video) {
+    ScopedStage st(times, "video");
+    const double aspect = static_cast<double>(sc.output.width_px) / sc.output.height_px;
+    const auto base = report::render::cameraPreset(report::render::CameraPreset::kPerspective,
+                                                   report::render::sceneBounds(scene), aspect);
+    const int frames = static_cast<int>(std::lround(sc.output.video_s * sc.output.fps));
+    report::video::VideoWriter writer;
+    const fs::path rel = "video/turntable.mp4";
+    writer.open(out / rel, sc.output.width_px, sc.output.height_px, sc.output.fps);
+    for (int f = 0; f < frames; ++f) {
+      const double angle = 2.0 * std::numbers::pi * f / frames;
+      writer.addFrame(renderer->render(scene, orbitCamera(base, angle)));
+    }
+    writer.close();
+    outputs["video"] = rel.string();
+    summary["video_frames"] = frames;
+    summary["video_fps"] = sc.output.fps;
+    stages_run.push_back("video");
+  }
+
+  // Stages that do not exist yet are listed, not faked.
+  stages_missing.push_back({{"stage", "design"},
+                            {"sentence", "skeletal line, template embedding, skin shell with folding regions, "
+                                     "tetrahedral skin, glue vertices, parts and molds"}});
+  stages_missing.push_back({{"stage", "physics"},
+                            {"sentence", "coupled skeleton + neo-Hookean skin simulation with frictional contact"}});
+  stages_missing.push_back({{"stage", "motion"},
+                            {"sentence", "space-time and frame-by-frame optimization of the " + sc.motion.gait +
+                                         " (torque curves, COP, support polygons)"}});
+
+  // ---- report ----
+  if (sc.output.report) {
+    ScopedStage st(times, "report");
+    json data = summary;
+    data["date"] = today();
+    data["scenario_description"] = sc.description;
+    data["views"] = views;
+    json view_rows = json::array();
+    for (size_t i = 0; i < views.size(); i += 2) {
+      json row = json::array({views[i]});
+      if (i + 1 < views.size()) row.push_back(views[i + 1]);
+      view_rows.push_back({{"images", row}});
+    }
+    data["view_rows"] = view_rows;
+    data["joint_table"] = jointTable(robot);
+    data["link_table"] = linkTable(robot);
+    data["missing_stages"] = stages_missing;
+    data["cover_image"] = "renders/perspective.png";
+    data["run_dir"] = fs::absolute(out).lexically_normal().string();
+    json stage_times = json::array();
+    for (const auto& [k, v] : times.all()) stage_times.push_back({{"stage", k}, {"seconds", std::round(v * 100.0) / 100.0}});
+    data["stage_times"] = stage_times;
+    json mass_rows = json::array();
+    const std::pair<const char*, const char*> parts[] = {{"printed_parts", "printed parts (resin)"},
+                                                         {"servos", "servos"},
+                                                         {"payload", "payload (controller, battery)"},
+                                                         {"skin_estimate", "skin (estimate)"}};
+    for (const auto& [key, label] : parts)
+      mass_rows.push_back({{"part", label}, {"mass_kg", summary["mass_breakdown_kg"][key]}});
+    data["mass_table"] = mass_rows;
+    const fs::path tpl = design::dataDir() / "report_templates" / "design_report.mustache";
+    report::PdfOptions po;
+    po.title = robot.title + " — design report";
+    report::writeReportPdf(tpl, data, {}, out, out / "report.pdf", po);
+    outputs["report"] = "report.pdf";
+    stages_run.push_back("report");
+  }
+
+  summary["stages_run"] = stages_run;
+  summary["stages_not_yet_available"] = stages_missing;
+  summary["outputs"] = outputs;
+  json timings = json::object();
+  for (const auto& [k, v] : times.all()) timings[k] = std::round(v * 1000.0) / 1000.0;
+  timings["total"] = std::round((nowSeconds() - t_start) * 1000.0) / 1000.0;
+  summary["timings_s"] = timings;
+  io::writeFileAtomic(out / "summary.json", summary.dump(2) + "\n");
+  log::info("run directory: " + fs::absolute(out).lexically_normal().string());
+  log::setFileSink("");
+  std::printf("%s\n", fs::absolute(out).lexically_normal().string().c_str());
+  return 0;
+}
+
+}  // namespace skinbot::pipeline
