@@ -33,3 +33,29 @@ void validateCoupledModel(const CoupledModel& m) {
 }
 
 }  // namespace skinbot::physics::coupling
+
+#include "physics/multibody/data.h"
+#include "physics/multibody/forward_kinematics.h"
+
+namespace skinbot::physics::coupling {
+
+std::vector<GlueVertex> glueAtConfiguration(const multibody::Model& skeleton, const VecX& q0,
+                                            const MatX3& skin_rest,
+                                            const std::vector<std::pair<int, int>>& vertex_link) {
+  multibody::Data data(skeleton);
+  multibody::forwardKinematics(skeleton, data, q0);
+  std::vector<GlueVertex> out;
+  out.reserve(vertex_link.size());
+  for (const auto& [v, l] : vertex_link) {
+    if (v < 0 || v >= skin_rest.rows()) throwBadInput("glueAtConfiguration: vertex " + std::to_string(v) + " out of range");
+    if (l < 0 || l >= skeleton.numLinks()) throwBadInput("glueAtConfiguration: link " + std::to_string(l) + " out of range");
+    GlueVertex g;
+    g.vertex = v;
+    g.link = l;
+    g.p_LP = data.R_WL[l].transpose() * (skin_rest.row(v).transpose() - data.p_WL[l]);
+    out.push_back(g);
+  }
+  return out;
+}
+
+}  // namespace skinbot::physics::coupling

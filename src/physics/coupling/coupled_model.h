@@ -3,6 +3,7 @@
 /// neo-Hookean skin (fem::FemModel, without fixed vertices), the glue vertices attaching the
 /// skin to links, the ground contact and the actuation. Immutable; per-step state and
 /// workspaces are in CoupledData (coupled_data.h).
+#include <utility>
 #include <vector>
 
 #include "core/types.h"
@@ -56,5 +57,16 @@ struct CoupledModel {
 
 /// Checks indices, distinctness and sizes; throws Error(kBadInput) naming the entry at fault.
 void validateCoupledModel(const CoupledModel& model);
+
+}  // namespace skinbot::physics::coupling
+
+namespace skinbot::physics::coupling {
+
+/// Glue vertices for skin vertices given in world coordinates at configuration q0: each
+/// (vertex, link) pair gets p_LP = R_WL(q0)^T (x_vertex - p_WL(q0)).
+///   vertex_link  (skin vertex, link index) pairs;  skin_rest  #V by 3 positions at q0 (m)
+std::vector<GlueVertex> glueAtConfiguration(const multibody::Model& skeleton, const VecX& q0,
+                                            const MatX3& skin_rest,
+                                            const std::vector<std::pair<int, int>>& vertex_link);
 
 }  // namespace skinbot::physics::coupling

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/log.h"
 #include "core/timer.h"
 #include "physics/fem/incremental_potential.h"
 #include "physics/multibody/bias_forces.h"
@@ -162,7 +163,9 @@ NewtonResult solveRound(const Ctx& c, const VecX& q_start, const RoundSetup& rs,
     return std::isfinite(e) ? e + skeletonPotential(c, rs, ww, nullptr, nullptr) : e;
   };
   double weight = std::max(1.0, 9.81 * (c.m.skeleton.totalMass() + skin.total_mass_kg));
-  const double force_tol = std::max(opt.residual_tolerance_n, 1e-9 * weight);
+  // Forces balance to 1e-5 of the robot's weight (absolute tolerances stall at round-off).
+  const double force_tol = std::max(opt.residual_tolerance_n, 1e-5 * weight);
+  const double step_tol = std::max(opt.step_tolerance_m, 1e-9);
   for (int it = 0; it < opt.max_iterations; ++it) {
     double t0 = nowSeconds();
     setGlueDofs(c, q_start, w, y, true);
@@ -279,10 +282,14 @@ NewtonResult solveRound(const Ctx& c, const VecX& q_start, const RoundSetup& rs,
       if (!std::isfinite(totalPhi(d.w_trial, d.y_trial)))
         throwNumerical(what + ": line search failed (a skin tetrahedron inverts along every step length)");
     }
+    if (it >= 25)
+      log::debug(what + ": Newton iteration " + std::to_string(it) + " residual " + std::to_string(resid) +
+                 " alpha " + std::to_string(alpha) + (accepted ? "" : " (Armijo fallback)") + " slope " +
+                 std::to_string(slope) + " |dw| " + std::to_string(d.dw.norm()));
     w.swap(d.w_trial);
     y.swap(d.y_trial);
     ++res.iterations;
-    if (alpha * std::max(d.dy.cwiseAbs().maxCoeff(), d.dw.cwiseAbs().maxCoeff()) <= opt.step_tolerance_m) {
+    if (alpha * std::max(d.dy.cwiseAbs().maxCoeff(), d.dw.cwiseAbs().maxCoeff()) <= step_tol) {
       res.converged = true;
       // Refresh the gradient at the final iterate for the force read-out.
       setGlueDofs(c, q_start, w, y, true);
@@ -375,7 +382,10 @@ CoupledStepReport coupledStep(const CoupledModel& m, CoupledData& d, const Actua
       if (d.contact_mode[k] == ContactMode::kFree && T.x_hat[3 * vtx + 2] < gz) {
         d.contact_mode[k] = ContactMode::kStick;
         d.contact_anchor[k] = d.fem.x.segment<2>(3 * vtx);
-      } else if (d.contact_mode[k] == ContactMode::kSlide) {
+      } else if (d.contact_mode[k] != ContactMode::kFree) {
+        // Every step starts from static friction; the rounds below switch to sliding where the
+        // holding force leaves the friction cone.
+        d.contact_mode[k] = ContactMode::kStick;
         d.contact_anchor[k] = d.fem.x.segment<2>(3 * vtx);
       }
     }
@@ -387,11 +397,6 @@ CoupledStepReport coupledStep(const CoupledModel& m, CoupledData& d, const Actua
   d.w = c.dt * d.v;
   d.y = T.x_hat;
   std::vector<Vec2> slide_dir(ncand, Vec2::Zero());
-  for (size_t k = 0; k < ncand; ++k)
-    if (d.contact_mode[k] == ContactMode::kSlide) {
-      const Vec2 vt = d.fem.v.segment<2>(3 * d.candidates[k]);
-      slide_dir[k] = vt.norm() > 1e-12 ? Vec2(vt.normalized()) : Vec2::Zero();
-    }
 
   try {
     for (int round = 0; round < m.contact.max_rounds; ++round) {
@@ -458,6 +463,13 @@ CoupledStepReport coupledStep(const CoupledModel& m, CoupledData& d, const Actua
             d.contact_mode[k] = ContactMode::kSlide;
             slide_dir[k] = -f.head<2>().normalized();  // it slips against the holding force
             changed = true;
+          } else if (mode == ContactMode::kSlide) {
+            // Sliding needs motion along the assumed slip direction; otherwise friction holds it.
+            const Vec2 slip = d.y.segment<2>(3 * vtx) - d.contact_anchor[k];
+            if (slip.dot(slide_dir[k]) <= 0) {
+              d.contact_mode[k] = ContactMode::kStick;
+              changed = true;
+            }
           }
         }
       }

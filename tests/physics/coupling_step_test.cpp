@@ -1,0 +1,290 @@
+// Properties of the two-way coupled step (skeleton + neo-Hookean skin + ground contact).
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "mesh/tet_box.h"
+#include "physics/coupling/coupled_step.h"
+#include "physics/fem/incremental_potential.h"
+#include "physics/multibody/bias_forces.h"
+#include "physics/multibody/forward_kinematics.h"
+#include "physics/multibody/integrate.h"
+#include "physics/multibody/link_jacobian.h"
+#include "physics/multibody/mass_matrix.h"
+
+using namespace skinbot;
+using namespace skinbot::physics;
+namespace cp = skinbot::physics::coupling;
+
+namespace {
+
+/// A floating two-link "leg": root box along x and a child link jointed at x = 0.1 (axis y).
+multibody::Model twoLinkLeg(bool floating, double torque_limit = 1.96) {
+  multibody::Model m;
+  m.floating_base = floating;
+  multibody::Link root;
+  root.name = "upper";
+  root.mass_kg = 0.4;
+  root.p_LCom = Vec3(0.05, 0, 0);
+  root.I_Com_L = Vec3(2e-4, 6e-4, 6e-4).asDiagonal();
+  multibody::Link child;
+  child.name = "lower";
+  child.parent = 0;
+  child.joint_name = "knee";
+  child.p_PJ = Vec3(0.1, 0, 0);
+  child.axis_J = Vec3::UnitY();
+  child.lower_rad = -2.5;
+  child.upper_rad = 2.5;
+  child.torque_limit_nm = torque_limit;
+  child.mass_kg = 0.3;
+  child.p_LCom = Vec3(0.05, 0, 0);
+  child.I_Com_L = Vec3(1.5e-4, 4e-4, 4e-4).asDiagonal();
+  m.links = {root, child};
+  return m;
+}
+
+/// Sleeve around the x axis from x = 0.03 to 0.17 (r 20..30 mm) at height z0.
+TetMesh sleeve(double z0) {
+  TetMesh s = mesh::makeTetSleeve(0.02, 0.03, 0.14, 12, 1, 7);
+  // Turn the 12-gon by half a segment so that a flat face, not an edge, is at the bottom.
+  const Mat3 Rz = Eigen::AngleAxisd(M_PI / 12, Vec3::UnitZ()).toRotationMatrix();
+  for (int i = 0; i < s.numVertices(); ++i) {
+    const Vec3 p = Rz * s.V.row(i).transpose();
+    s.V.row(i) = Vec3(p.z() + 0.03, p.y(), -p.x() + z0);  // rotation about y (+90°) then shift
+  }
+  return s;
+}
+
+struct Fixture {
+  cp::CoupledModel model;
+  VecX q0;
+};
+
+Fixture legFixture(bool floating, bool gravity, bool contact, double E = 2e5, double z0 = 0.2) {
+  Fixture f;
+  f.model.skeleton = twoLinkLeg(floating);
+  f.model.skeleton.gravity_W = gravity ? Vec3(0, 0, -9.81) : Vec3::Zero();
+  const TetMesh skin = sleeve(z0);
+  fem::NeoHookeanMaterial mat;
+  mat.youngs_modulus_pa = E;
+  mat.poisson_ratio = 0.45;
+  mat.density_kg_m3 = 1100;
+  fem::FemModelOptions fo;
+  fo.gravity_W = f.model.skeleton.gravity_W;
+  fo.rayleigh_alpha_per_s = 0.0;
+  f.model.skin = fem::makeFemModel(skin, {mat}, {}, fo);
+  const int nq = f.model.skeleton.nq();
+  f.q0 = VecX::Zero(nq);
+  if (floating) {
+    f.q0.head<3>() = Vec3(0, 0, z0);
+    f.q0[3] = 1.0;
+  }
+  // Glue: inner-radius vertices near each end (x < 0.045 -> upper, x > 0.155 -> lower).
+  std::vector<std::pair<int, int>> vl;
+  for (int i = 0; i < skin.numVertices(); ++i) {
+    const Vec3 p = skin.V.row(i);
+    const double r = std::hypot(p.y(), p.z() - z0);
+    if (r > 0.021) continue;
+    if (p.x() < 0.045) vl.push_back({i, 0});
+    else if (p.x() > 0.155) vl.push_back({i, 1});
+  }
+  MatX3 rest = skin.V;
+  if (!floating) rest.col(2).array() -= z0;  // fixed base sits at the origin
+  if (!floating) {
+    // Move the skin down to the fixed base at z = 0.
+    TetMesh s2 = skin;
+    s2.V = rest;
+    f.model.skin = fem::makeFemModel(s2, {mat}, {}, fo);
+  }
+  f.model.glue = cp::glueAtConfiguration(f.model.skeleton, f.q0, rest, vl);
+  f.model.contact.enabled = contact;
+  f.model.timestep_s = 0.005;
+  return f;
+}
+
+}  // namespace
+
+TEST(CoupledStep, GlueStaysExactAndMomentumIsConservedWithoutGravityOrContact) {
+  Fixture f = legFixture(true, false, false);
+  cp::CoupledData d(f.model, f.q0);
+  d.v << 0.2, -0.1, 0.05, 0.5, -0.3, 0.8, 2.0;  // translation, rotation (body frame), knee
+  Vec3 p0, L0;
+  cp::totalMomentum(f.model, d, p0, L0);
+  const double e0 = cp::totalEnergy(f.model, d);
+  double glue_max = 0;
+  for (int s = 0; s < 80; ++s) {
+    const auto rep = cp::coupledStep(f.model, d, {});
+    glue_max = std::max(glue_max, rep.glue_violation_max_m);
+    ASSERT_TRUE(rep.newton_converged) << "step " << s;
+  }
+  Vec3 p1, L1;
+  cp::totalMomentum(f.model, d, p1, L1);
+  // Glue is eliminated exactly: the violation is forward-kinematics round-off.
+  EXPECT_LT(glue_max, 1e-12);
+  // Internal glue forces cancel; what remains is the O(dt) drift of the semi-implicit skeleton
+  // (about 4e-5 per second for the skeleton alone, measured in multibody_step_test).
+  EXPECT_LT((p1 - p0).norm(), 2e-3 * p0.norm()) << p0.transpose() << " -> " << p1.transpose();
+  EXPECT_LT((L1 - L0).norm(), 2e-2 * L0.norm()) << L0.transpose() << " -> " << L1.transpose();
+  // Backward Euler on the skin dissipates: no energy gain.
+  EXPECT_LE(cp::totalEnergy(f.model, d), e0 * 1.001);
+}
+
+TEST(CoupledStep, EliminationMatchesTheKktSystemOfOneLinearizedStep) {
+  // One Newton iteration from the step's start = one solve of DESIGN.md's KKT system.
+  Fixture f = legFixture(true, true, false, 1e5);
+  cp::CoupledData d(f.model, f.q0);
+  d.v << 0.1, 0.0, -0.05, 0.2, 0.4, -0.1, 1.5;
+  const double dt = f.model.timestep_s;
+  const auto& sk = f.model.skeleton;
+  const int nv = sk.nv(), nx = f.model.skin.numDofs(), ng = static_cast<int>(f.model.glue.size());
+  // Build the KKT system at the initial iterate (w0 = dt v, y0 = x_hat with glue at phi(q + w0)).
+  multibody::Data mbd(sk);
+  multibody::massMatrix(sk, mbd, d.q);
+  multibody::biasForces(sk, mbd, d.q, d.v);
+  const VecX w0 = dt * d.v;
+  VecX qw(sk.nq());
+  multibody::integrate(sk, d.q, w0, qw);
+  multibody::forwardKinematics(sk, mbd, qw);
+  fem::FemData fd(f.model.skin);
+  fem::IncrementalPotentialTerms& T = fd.terms;
+  T.inertia_weight = 1.0 / (dt * dt);
+  T.x_ref = d.fem.x;
+  T.x_hat = d.fem.x + dt * d.fem.v;
+  T.force = f.model.skin.gravity_force_W;
+  VecX y0 = T.x_hat;
+  MatX Jg(3 * ng, nv);
+  for (int i = 0; i < ng; ++i) {
+    const auto& g = f.model.glue[i];
+    y0.segment<3>(3 * g.vertex) = mbd.p_WL[g.link] + mbd.R_WL[g.link] * g.p_LP;
+    Jg.middleRows<3>(3 * i) = multibody::linkJacobian(sk, mbd, g.link, g.p_LP).topRows<3>();
+  }
+  VecX grad;
+  Eigen::SparseMatrix<double> H = f.model.skin.elastic.hessianPattern().pattern();
+  fem::incrementalPotentialGradientHessian(f.model.skin, fd, y0, grad, &H);
+  const Eigen::SparseMatrix<double> Hfull = H.selfadjointView<Eigen::Lower>();
+  const MatX Hd = MatX(Hfull);
+  const MatX Hs = mbd.M / (dt * dt);
+  const VecX gr = mbd.M * (w0 - dt * d.v) / (dt * dt) + mbd.h;
+  // Unknowns [dw, dy, mu]; constraint dy_G - Jg dw = 0 (the glue follows the links).
+  const int n = nv + nx + 3 * ng;
+  MatX K = MatX::Zero(n, n);
+  VecX rhs = VecX::Zero(n);
+  K.topLeftCorner(nv, nv) = Hs;
+  K.block(nv, nv, nx, nx) = Hd;
+  for (int i = 0; i < ng; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const int row = nv + nx + 3 * i + k, dof = 3 * f.model.glue[i].vertex + k;
+      K.block(row, 0, 1, nv) = -Jg.row(3 * i + k);
+      K(row, nv + dof) = 1.0;
+      K.block(0, row, nv, 1) = -Jg.row(3 * i + k).transpose();
+      K(nv + dof, row) = 1.0;
+    }
+  rhs.head(nv) = -gr;
+  rhs.segment(nv, nx) = -grad;
+  const VecX sol = K.fullPivLu().solve(rhs);
+  // Our step with a single Newton iteration.
+  fem::NewtonOptions one;
+  one.max_iterations = 1;
+  const VecX q_start = d.q, x_start = d.fem.x;
+  cp::coupledStep(f.model, d, {}, one);
+  VecX w(nv);
+  multibody::difference(sk, q_start, d.q, w);
+  const VecX dw = w - w0;
+  const VecX dy_free_ours = d.fem.x - y0;
+  EXPECT_LT((dw - sol.head(nv)).norm(), 1e-8 * std::max(1.0, sol.head(nv).norm())) << dw.transpose() << "\n" << sol.head(nv).transpose();
+  // Free skin dofs agree (glue dofs follow the exact FK of q + w, a second-order difference).
+  double err = 0, scale = 1e-12;
+  std::vector<char> glued(nx, 0);
+  for (const auto& g : f.model.glue)
+    for (int k = 0; k < 3; ++k) glued[3 * g.vertex + k] = 1;
+  for (int i = 0; i < nx; ++i)
+    if (!glued[i]) {
+      err = std::max(err, std::abs(dy_free_ours[i] - sol[nv + i]));
+      scale = std::max(scale, std::abs(sol[nv + i]));
+    }
+  EXPECT_LT(err, 1e-6 * scale) << "free skin dofs";
+  // The multipliers are the glue forces: mu = force on the skin at each glue dof, up to sign.
+  (void)x_start;
+}
+
+TEST(CoupledStep, HangingSkinIsCarriedByTheGlue) {
+  // Fixed-base arm held by a stiff servo: at rest the glue forces carry the skin's weight.
+  Fixture f = legFixture(false, true, false, 5e5);
+  f.model.servo.kp_nm_per_rad = 200;
+  f.model.servo.kd_nms_per_rad = 2;
+  f.model.skin.rayleigh_alpha_per_s = 0;
+  cp::CoupledData d(f.model, f.q0);
+  cp::Actuation act;
+  act.drive = {cp::JointDrive::kServo};
+  act.target_rad = VecX::Zero(1);
+  for (int s = 0; s < 200; ++s) cp::coupledStep(f.model, d, act);
+  Vec3 total = Vec3::Zero();
+  for (int i = 0; i < static_cast<int>(f.model.glue.size()); ++i) total += d.glue_force.segment<3>(3 * i);
+  const double weight = f.model.skin.total_mass_kg * 9.81;
+  // Force on the skin from the glue balances gravity (+z), within the residual motion.
+  EXPECT_NEAR(total.z(), weight, 0.03 * weight);
+  EXPECT_NEAR(total.x(), 0.0, 0.03 * weight);
+}
+
+TEST(CoupledStep, DroppedSkinnedLegComesToRestOnTheGround) {
+  Fixture f = legFixture(true, true, true, 2e5, 0.045);
+  f.model.contact.friction_mu = 0.8;
+  f.model.skin.rayleigh_alpha_per_s = 2.0;
+  cp::CoupledData d(f.model, f.q0);
+  cp::Actuation act;
+  act.drive = {cp::JointDrive::kServo};
+  act.target_rad = VecX::Zero(1);
+  double pen = 0;
+  Vec3 com_first = Vec3::Zero();
+  cp::CoupledStepReport rep;
+  for (int s = 0; s < 160; ++s) {
+    rep = cp::coupledStep(f.model, d, act);
+    pen = std::max(pen, rep.penetration_max_m);
+    if (s == 100) com_first = d.q.head<3>();
+  }
+  EXPECT_LT(pen, 1e-3) << "penetration";
+  EXPECT_GT(rep.stick_contacts + rep.slide_contacts, 3);
+  const double weight = 9.81 * (f.model.skeleton.totalMass() + f.model.skin.total_mass_kg);
+  EXPECT_NEAR(rep.contact_normal_force_n, weight, 0.05 * weight);
+  // At rest and not sliding: the root hardly moves over the last 0.3 s.
+  EXPECT_LT((d.q.head<3>() - com_first).head<2>().norm(), 1e-3);
+  EXPECT_LT(d.v.head<3>().norm(), 0.02);
+}
+
+TEST(CoupledStep, ServoTorqueSaturatesAtTheMotorLimit) {
+  Fixture f = legFixture(false, true, false);
+  f.model.servo.kp_nm_per_rad = 500;  // a far target would need far more than 1.96 N·m
+  cp::CoupledData d(f.model, f.q0);
+  cp::Actuation act;
+  act.drive = {cp::JointDrive::kServo};
+  act.target_rad = VecX::Constant(1, 1.5);
+  int saturated = 0;
+  fem::NewtonOptions newton;
+  newton.max_iterations = 12;  // projected Newton converges linearly on the strongly bent skin
+  for (int s = 0; s < 30; ++s) {
+    const auto rep = cp::coupledStep(f.model, d, act, newton);
+    saturated += rep.saturated_joints;
+    EXPECT_LE(std::abs(d.tau[0]), 1.96 + 1e-12) << "step " << s;
+  }
+  EXPECT_GT(saturated, 0);
+}
+
+TEST(CoupledStep, ImposedAnglesAreFollowedAndTheirTorqueIsReported) {
+  Fixture f = legFixture(false, true, false);
+  f.model.skeleton.links[1].torque_limit_nm = 50;  // wide enough not to saturate
+  cp::CoupledData d(f.model, f.q0);
+  cp::Actuation act;
+  act.drive = {cp::JointDrive::kImposed};
+  act.target_rad = VecX::Zero(1);
+  for (int s = 1; s <= 40; ++s) {
+    act.target_rad[0] = 0.3 * std::sin(2.0 * s * f.model.timestep_s);
+    cp::coupledStep(f.model, d, act);
+    EXPECT_NEAR(d.q[0], act.target_rad[0], 1e-12);
+  }
+  // Holding the arm horizontal against gravity needs roughly the static torque of the lower link
+  // and its half of the skin (sign: the link hangs towards -z, so the torque about +y is negative).
+  EXPECT_LT(d.tau[0], 0.0);
+  EXPECT_GT(std::abs(d.tau[0]), 0.3 * 9.81 * 0.05 * 0.5);
+}
