@@ -6,9 +6,15 @@ include(GoogleTest)
 set(SKINBOT_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(SKINBOT_GOLDEN_DIR ${CMAKE_CURRENT_SOURCE_DIR}/golden)
 
+# Peer simulations (independent engines) used by tests and benchmarks; before the bench folder.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/peers/CMakeLists.txt)
+  add_subdirectory(peers)
+endif()
+
 file(GLOB TEST_DIRS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${TEST_DIRS})
-  if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir} OR dir STREQUAL "data" OR dir STREQUAL "golden" OR dir STREQUAL "bench")
+  if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${dir} OR dir STREQUAL "data" OR dir STREQUAL "golden" OR dir STREQUAL "bench"
+     OR dir STREQUAL "peers")
     continue()
   endif()
   file(GLOB_RECURSE all_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
