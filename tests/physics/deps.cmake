@@ -10,3 +10,8 @@ if(NOT TARGET EXPAT::EXPAT)
                       "Install the Debian package 'libexpat1-dev' (or run scripts/install_deps.sh).")
 endif()
 target_link_libraries(${exe} PRIVATE EXPAT::EXPAT)
+# The Bullet peer simulation (tests/peers).
+if(TARGET skinbot_bullet_peer)
+  target_link_libraries(${exe} PRIVATE skinbot_bullet_peer)
+  target_compile_definitions(${exe} PRIVATE SKINBOT_HAVE_BULLET_PEER=1)
+endif()
