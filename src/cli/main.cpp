@@ -23,6 +23,11 @@ int main(int argc, char** argv) {
   run_cmd->add_option("scenario", run.scenario, "scenario TOML (e.g. examples/beetle_walk.toml)")->required();
   run_cmd->add_option("--out", run.out_dir, "run directory to write (default: runs/<scenario name>)");
 
+  pipeline::SimulateArgs sim;
+  auto* sim_cmd = app.add_subcommand("simulate", "simulate the skinned robot (skeleton + FEM skin + ground contact)");
+  sim_cmd->add_option("scenario", sim.scenario, "scenario TOML with a [simulation] table")->required();
+  sim_cmd->add_option("--out", sim.out_dir, "run directory (default: runs/<scenario name>_sim)");
+
   pipeline::ShapeArgs shape;
   auto* shape_cmd = app.add_subcommand("shape", "mesh a robot's implicit body shape into its body mesh file");
   shape_cmd->add_option("robot", shape.robot, "robot.toml, its folder, or a built-in robot name")->required();
@@ -55,6 +60,7 @@ int main(int argc, char** argv) {
   if (verbose) log::setLevel(log::Level::kDebug);
   try {
     if (*run_cmd) return pipeline::runCommand(run);
+    if (*sim_cmd) return pipeline::simulateCommand(sim);
     if (*shape_cmd) return pipeline::shapeCommand(shape);
     if (*check_cmd) return pipeline::checkMeshCommand(check);
     if (*urdf_cmd) return pipeline::urdfCommand(urdf);

@@ -13,6 +13,13 @@ struct RunArgs {
 /// Runs every stage that exists for the scenario and writes the run directory.
 int runCommand(const RunArgs& args);
 
+struct SimulateArgs {
+  std::string scenario;  ///< scenario TOML with a [simulation] table
+  std::string out_dir;   ///< empty: runs/<scenario name>_sim
+};
+/// Simulates the coupled skinned robot and writes frames, skin positions, an MP4 and a report.
+int simulateCommand(const SimulateArgs& args);
+
 struct ShapeArgs {
   std::string robot;     ///< robot.toml, folder or built-in name
   std::string out_mesh;  ///< empty: the robot's [body] mesh path

@@ -48,6 +48,29 @@ Scenario loadScenario(const std::filesystem::path& file) {
   s.output.fps = o.integer("fps", 1, 120, s.output.fps);
   s.output.msaa_samples = o.integer("msaa_samples", 0, 16, s.output.msaa_samples);
   o.finish();
+
+  const io::ConfigSection sim = root.section("simulation", true);
+  SimulationWish& w = s.simulation;
+  w.duration_s = sim.number("duration_s", 1e-3, 600.0, w.duration_s);
+  w.drive = sim.choice("drive", {"servo", "torque", "imposed"}, w.drive);
+  w.targets = sim.string("targets", w.targets);
+  if (w.targets != "rest") {
+    w.targets_file = sim.file("targets", true);
+  }
+  w.skin_vertices = sim.integer("skin_vertices", 200, 200000, w.skin_vertices);
+  if (sim.has("youngs_modulus_pa")) w.youngs_modulus_pa = sim.number("youngs_modulus_pa", 1e3, 1e11);
+  w.gravity = sim.boolean("gravity", w.gravity);
+  w.contact = sim.boolean("contact", w.contact);
+  w.friction_mu = sim.number("friction_mu", 0.0, 5.0, w.friction_mu);
+  w.kp_nm_per_rad = sim.number("kp_nm_per_rad", 1e-3, 1e5, w.kp_nm_per_rad);
+  w.kd_nms_per_rad = sim.number("kd_nms_per_rad", 0.0, 1e4, w.kd_nms_per_rad);
+  w.skin_damping_per_s = sim.number("skin_damping_per_s", 0.0, 1e3, w.skin_damping_per_s);
+  w.newton_iterations = sim.integer("newton_iterations", 1, 100, w.newton_iterations);
+  if (sim.has("initial_velocity")) {
+    const auto v = sim.numbers("initial_velocity", -100, 100);
+    w.initial_velocity = Eigen::Map<const VecX>(v.data(), static_cast<Eigen::Index>(v.size()));
+  }
+  sim.finish();
   root.finish();
   return s;
 }

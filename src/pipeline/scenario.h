@@ -4,6 +4,8 @@
 #include <optional>
 #include <string>
 
+#include "core/types.h"
+
 namespace skinbot::pipeline {
 
 /// The motion the user wishes for. Read and validated now; the motion stage consumes it.
@@ -29,12 +31,34 @@ struct OutputWish {
   int msaa_samples = 4;   ///< [0, 16]
 };
 
+/// What `skinbot simulate` runs: the coupled skeleton + skin with ground contact.
+struct SimulationWish {
+  double duration_s = 2.0;         ///< (0, 600]
+  std::string drive = "servo";     ///< servo | torque | imposed
+  /// "rest": hold the rest pose; otherwise a CSV file (relative to the scenario) with a header
+  /// "time_s,<joint names...>" giving servo targets / imposed angles (rad) or torques (N·m),
+  /// linearly interpolated in time.
+  std::string targets = "rest";
+  std::filesystem::path targets_file;  ///< resolved when targets is a file
+  int skin_vertices = 3000;        ///< [200, 200000]
+  std::optional<double> youngs_modulus_pa;
+  bool gravity = true;
+  bool contact = true;
+  double friction_mu = 0.8;        ///< [0, 5]
+  double kp_nm_per_rad = 20.0;     ///< servo gains
+  double kd_nms_per_rad = 0.3;
+  double skin_damping_per_s = 2.0; ///< Rayleigh mass damping of the skin (1/s)
+  int newton_iterations = 8;       ///< per step and contact round, [1, 100]
+  VecX initial_velocity;           ///< optional nv generalized velocity at t = 0
+};
+
 struct Scenario {
   std::filesystem::path file;
   std::string name, description;
   std::filesystem::path robot_file;  ///< resolved robot.toml
   MotionWish motion;
   OutputWish output;
+  SimulationWish simulation;
 };
 
 /// Loads and validates a scenario; errors name the file, line and key. The robot

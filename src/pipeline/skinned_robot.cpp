@@ -26,7 +26,13 @@ SkinnedRobot buildSkinnedRobot(const design::RobotSpec& robot, const SkinnedRobo
   const TriMesh outer = mesh::remeshImplicit(shape.shape, ro);
   out.shell = design::buildSkinShell(outer, shape.shape, robot.skin, robot.foot_zone_height_m);
   out.glue = design::findGlueVertices(out.shell, robot, {});
-  out.soles = design::findSolePatches(outer, robot);
+  // Sole patches (5 per foot) are the optimizer's contact groups; the simulation itself uses
+  // every foot-zone vertex, so a skin too coarse for patches still simulates.
+  try {
+    out.soles = design::findSolePatches(outer, robot);
+  } catch (const Error& e) {
+    log::warn(std::string("no sole patches: ") + e.what());
+  }
   out.outer_faces = out.shell.outer_faces;
   for (int v = 0; v < out.shell.surface_vertices; ++v) out.outer_vertices.push_back(v);
 
