@@ -1,0 +1,129 @@
+// skinbot's coupled step, side by side with bench_bullet_peer.cpp on the same meshes:
+//   BM_CoupledStep_leg_skinbot/E         = BM_CoupledStep_leg_bullet/E (sleeve, 2016 nodes)
+//   BM_CoupledStep_beetleSize_skinbot/E  = BM_CoupledStep_beetleSize_bullet/E (13776 nodes)
+//   BM_CoupledStep_beetle_skinbot/V      the beetle's own skin shell with V vertices, standing
+// Counters: per-step breakdown (assembly, factorization, solves, skeleton; ms), Newton
+// iterations, contact rounds, glue violation (m), penetration (m). Run on an idle machine:
+//   OPENBLAS_NUM_THREADS=2 build/tests/bench/bench_coupled --benchmark_counters_tabular=true
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+
+#include "design/robot_spec.h"
+#include "peers/peer_meshes.h"
+#include "physics/coupling/coupled_step.h"
+#include "pipeline/skinned_robot.h"
+
+namespace {
+using namespace skinbot;
+namespace cp = skinbot::physics::coupling;
+
+/// Same fixed-base leg as bench_bullet_peer.cpp: hip at z = 0.38 m, thigh and shin 0.2 m.
+physics::multibody::Model standingLeg() {
+  physics::multibody::Model m;
+  m.floating_base = false;
+  physics::multibody::Link root;
+  root.name = "root";
+  root.mass_kg = 1.0;
+  root.I_Com_L = Mat3::Identity() * 1e-3;
+  m.links.push_back(root);
+  physics::multibody::Link thigh;
+  thigh.name = "thigh";
+  thigh.parent = 0;
+  thigh.p_PJ = Vec3(0, 0, 0.38);
+  thigh.axis_J = Vec3::UnitY();
+  thigh.mass_kg = 0.5;
+  thigh.p_LCom = Vec3(0, 0, -0.1);
+  thigh.I_Com_L = Vec3(2e-3, 2e-3, 1e-4).asDiagonal();
+  thigh.torque_limit_nm = 20;
+  m.links.push_back(thigh);
+  physics::multibody::Link shin = thigh;
+  shin.name = "shin";
+  shin.parent = 1;
+  shin.p_PJ = Vec3(0, 0, -0.2);
+  shin.mass_kg = 0.3;
+  shin.I_Com_L = Vec3(1.2e-3, 1.2e-3, 6e-5).asDiagonal();
+  m.links.push_back(shin);
+  return m;
+}
+
+void report(benchmark::State& state, const std::vector<cp::CoupledStepReport>& reps) {
+  double a = 0, f = 0, s = 0, k = 0, it = 0, rounds = 0, glue = 0, pen = 0;
+  for (const auto& r : reps) {
+    a += r.assembly_s, f += r.factorization_s, s += r.solve_s, k += r.skeleton_s;
+    it += r.newton_iterations, rounds += r.contact_rounds;
+    glue = std::max(glue, r.glue_violation_max_m), pen = std::max(pen, r.penetration_max_m);
+  }
+  const double n = std::max<double>(1.0, static_cast<double>(reps.size()));
+  state.counters["assembly_ms"] = 1e3 * a / n;
+  state.counters["factorize_ms"] = 1e3 * f / n;
+  state.counters["solve_ms"] = 1e3 * s / n;
+  state.counters["skeleton_ms"] = 1e3 * k / n;
+  state.counters["newton_it"] = it / n;
+  state.counters["contact_rounds"] = rounds / n;
+  state.counters["glue_violation_m"] = glue;
+  state.counters["penetration_m"] = pen;
+}
+
+void runLeg(benchmark::State& state, int n_around, int n_radial, int n_along) {
+  peers::SleeveSpec sp;
+  sp.p_start = Vec3(0, 0, 0.36);
+  sp.p_end = Vec3(0, 0, 0.0);
+  sp.inner_radius_m = 0.02;
+  sp.outer_radius_m = 0.035;
+  sp.n_around = n_around;
+  sp.n_radial = n_radial;
+  sp.n_along = n_along;
+  const TetMesh sleeve = peers::makeSleeve(sp);
+  std::vector<std::pair<int, int>> vl;
+  for (int v : peers::sleeveInnerVertices(sp, 0.0, 0.4)) vl.emplace_back(v, 1);
+  for (int v : peers::sleeveInnerVertices(sp, 0.6, 1.0)) vl.emplace_back(v, 2);
+  cp::CoupledModel m;
+  m.skeleton = standingLeg();
+  physics::fem::NeoHookeanMaterial mat;
+  mat.youngs_modulus_pa = static_cast<double>(state.range(0));
+  mat.poisson_ratio = 0.46;
+  mat.density_kg_m3 = 1100;
+  m.skin = physics::fem::makeFemModel(sleeve, {mat}, {});
+  const VecX q0 = VecX::Zero(2);
+  m.glue = cp::glueAtConfiguration(m.skeleton, q0, sleeve.V, vl);
+  m.servo.kp_nm_per_rad = 50;
+  m.servo.kd_nms_per_rad = 2;
+  cp::CoupledData d(m, q0);
+  cp::Actuation act;
+  act.drive.assign(2, cp::JointDrive::kServo);
+  act.target_rad = VecX::Zero(2);
+  std::vector<cp::CoupledStepReport> reps;
+  for (auto _ : state) reps.push_back(cp::coupledStep(m, d, act));
+  report(state, reps);
+  state.counters["nodes"] = m.skin.numVertices();
+}
+
+void BM_CoupledStep_leg_skinbot(benchmark::State& state) { runLeg(state, 24, 3, 20); }
+void BM_CoupledStep_beetleSize_skinbot(benchmark::State& state) { runLeg(state, 56, 5, 40); }
+
+void BM_CoupledStep_beetle_skinbot(benchmark::State& state) {
+  const design::RobotSpec robot = design::loadRobot(design::dataDir() / "robots" / "beetle" / "robot.toml");
+  pipeline::SkinnedRobotOptions o;
+  o.skin_vertices = static_cast<int>(state.range(0));
+  const pipeline::SkinnedRobot sr = pipeline::buildSkinnedRobot(robot, o);
+  cp::CoupledData d(sr.model, sr.q0);
+  cp::Actuation act;
+  act.drive.assign(static_cast<size_t>(sr.model.skeleton.numJoints()), cp::JointDrive::kServo);
+  act.target_rad = sr.q0.tail(sr.model.skeleton.numJoints());
+  std::vector<cp::CoupledStepReport> reps;
+  for (auto _ : state) reps.push_back(cp::coupledStep(sr.model, d, act));
+  report(state, reps);
+  state.counters["nodes"] = sr.model.skin.numVertices();
+}
+
+BENCHMARK(BM_CoupledStep_leg_skinbot)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(20);
+BENCHMARK(BM_CoupledStep_leg_skinbot)->Arg(90000000)->Unit(benchmark::kMillisecond)->Iterations(20);
+BENCHMARK(BM_CoupledStep_beetleSize_skinbot)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_CoupledStep_beetleSize_skinbot)->Arg(90000000)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_CoupledStep_beetle_skinbot)->Arg(3000)->Unit(benchmark::kMillisecond)->Iterations(10);
+BENCHMARK(BM_CoupledStep_beetle_skinbot)->Arg(14152)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+}  // namespace
+
+BENCHMARK_MAIN();
