@@ -21,33 +21,7 @@ using physics::multibody::Model;
 
 /// Fixed-base leg: hip at z = 0.38 m, thigh and shin 0.2 m each along -z, revolute about y;
 /// the sleeve ends at z = 0 so its lower rim stands on the ground.
-Model standingLeg() {
-  Model m;
-  m.floating_base = false;
-  Link root;
-  root.name = "root";
-  root.mass_kg = 1.0;
-  root.I_Com_L = Mat3::Identity() * 1e-3;
-  m.links.push_back(root);
-  Link thigh;
-  thigh.name = "thigh";
-  thigh.parent = 0;
-  thigh.p_PJ = Vec3(0, 0, 0.38);
-  thigh.axis_J = Vec3::UnitY();
-  thigh.mass_kg = 0.5;
-  thigh.p_LCom = Vec3(0, 0, -0.1);
-  thigh.I_Com_L = Vec3(2e-3, 2e-3, 1e-4).asDiagonal();
-  thigh.torque_limit_nm = 20;
-  m.links.push_back(thigh);
-  Link shin = thigh;
-  shin.name = "shin";
-  shin.parent = 1;
-  shin.p_PJ = Vec3(0, 0, -0.2);
-  shin.mass_kg = 0.3;
-  shin.I_Com_L = Vec3(1.2e-3, 1.2e-3, 6e-5).asDiagonal();
-  m.links.push_back(shin);
-  return m;
-}
+Model standingLeg() { return fixedTwoLinkLeg(0.38); }
 
 void runLeg(benchmark::State& state, int n_around, int n_radial, int n_along) {
   SleeveSpec s;

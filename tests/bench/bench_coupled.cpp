@@ -19,33 +19,7 @@ using namespace skinbot;
 namespace cp = skinbot::physics::coupling;
 
 /// Same fixed-base leg as bench_bullet_peer.cpp: hip at z = 0.38 m, thigh and shin 0.2 m.
-physics::multibody::Model standingLeg() {
-  physics::multibody::Model m;
-  m.floating_base = false;
-  physics::multibody::Link root;
-  root.name = "root";
-  root.mass_kg = 1.0;
-  root.I_Com_L = Mat3::Identity() * 1e-3;
-  m.links.push_back(root);
-  physics::multibody::Link thigh;
-  thigh.name = "thigh";
-  thigh.parent = 0;
-  thigh.p_PJ = Vec3(0, 0, 0.38);
-  thigh.axis_J = Vec3::UnitY();
-  thigh.mass_kg = 0.5;
-  thigh.p_LCom = Vec3(0, 0, -0.1);
-  thigh.I_Com_L = Vec3(2e-3, 2e-3, 1e-4).asDiagonal();
-  thigh.torque_limit_nm = 20;
-  m.links.push_back(thigh);
-  physics::multibody::Link shin = thigh;
-  shin.name = "shin";
-  shin.parent = 1;
-  shin.p_PJ = Vec3(0, 0, -0.2);
-  shin.mass_kg = 0.3;
-  shin.I_Com_L = Vec3(1.2e-3, 1.2e-3, 6e-5).asDiagonal();
-  m.links.push_back(shin);
-  return m;
-}
+physics::multibody::Model standingLeg() { return peers::fixedTwoLinkLeg(0.38); }
 
 void report(benchmark::State& state, const std::vector<cp::CoupledStepReport>& reps) {
   double a = 0, f = 0, s = 0, k = 0, it = 0, rounds = 0, glue = 0, pen = 0;

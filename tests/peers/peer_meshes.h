@@ -5,6 +5,7 @@
 
 #include "core/types.h"
 #include "mesh/tri_mesh.h"
+#include "physics/multibody/model.h"
 
 namespace skinbot::peers {
 
@@ -35,5 +36,10 @@ TetMesh makeSleeve(const SleeveSpec& spec);
 /// Indices of the sleeve's inner-surface vertices whose axial parameter s / n_along lies in
 /// [from, to] (0 = p_start, 1 = p_end).
 std::vector<int> sleeveInnerVertices(const SleeveSpec& spec, double from, double to);
+
+/// Fixed-base two-link leg shared by the peer tests and the side-by-side benchmarks: the hip at
+/// (0, 0, hip_z_m), thigh and shin 0.2 m each along -z at zero angles, revolute about y,
+/// 0.5 kg and 0.3 kg, 20 N·m motors.
+physics::multibody::Model fixedTwoLinkLeg(double hip_z_m);
 
 }  // namespace skinbot::peers

@@ -58,27 +58,7 @@ Model rootOnly(bool floating, double mass = 1.0) {
 
 /// Fixed-base two-link leg hanging from the hip at z = 0.5 m: thigh 0.2 m, shin 0.2 m, both
 /// revolute about y, links along -z at zero angles.
-Model twoLinkLeg() {
-  Model m = rootOnly(false);
-  Link thigh;
-  thigh.name = "thigh";
-  thigh.parent = 0;
-  thigh.p_PJ = Vec3(0, 0, 0.5);
-  thigh.axis_J = Vec3::UnitY();
-  thigh.mass_kg = 0.5;
-  thigh.p_LCom = Vec3(0, 0, -0.1);
-  thigh.I_Com_L = Vec3(2e-3, 2e-3, 1e-4).asDiagonal();
-  thigh.torque_limit_nm = 20;
-  m.links.push_back(thigh);
-  Link shin = thigh;
-  shin.name = "shin";
-  shin.parent = 1;
-  shin.p_PJ = Vec3(0, 0, -0.2);
-  shin.mass_kg = 0.3;
-  shin.I_Com_L = Vec3(1.2e-3, 1.2e-3, 6e-5).asDiagonal();
-  m.links.push_back(shin);
-  return m;
-}
+Model twoLinkLeg() { return fixedTwoLinkLeg(0.5); }
 
 /// Sleeve around the two-link leg from just below the hip to just above the foot; the knee is at
 /// its axial middle.
