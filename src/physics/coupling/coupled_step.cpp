@@ -140,6 +140,87 @@ void setGlueDofs(const Ctx& c, const VecX& q_start, const VecX& w, VecX& y, bool
   }
 }
 
+/// The Newton system at (w, y): fills d.S (skeleton block incl. the skin through the glue),
+/// d.g_w, d.grad (full skin gradient), d.H (full skin Hessian), d.Hff (constrained dofs ->
+/// identity), d.P (= H_FG Jg on free rows, zero elsewhere); returns Phi, and through the
+/// references the glue-row blocks and the free gradient and the max free residual.
+struct NewtonSystem {
+  double phi = 0, resid = 0;
+  MatX PG;  ///< 3 #glue x nv: H_GG Jg
+  VecX gG;  ///< 3 #glue: skin gradient at the glue dofs (= glue force on the skin)
+  VecX gF;  ///< 3 #V: skin gradient with constrained dofs zeroed
+};
+
+NewtonSystem assembleNewtonSystem(const Ctx& c, const VecX& q_start, const RoundSetup& rs, const VecX& w,
+                                  VecX& y) {
+  CoupledData& d = c.d;
+  const fem::FemModel& skin = c.m.skin;
+  NewtonSystem ns;
+    setGlueDofs(c, q_start, w, y, true);
+    const double e_skin = fem::incrementalPotentialGradientHessian(skin, d.fem, y, d.grad, &d.H);
+    MatX Hs;
+    const double phi_r = skeletonPotential(c, rs, w, &d.g_w, &Hs);
+    ns.phi = e_skin + phi_r;
+    // P = H Jfull restricted: rows of every dof coupled to a glue dof (H symmetric, lower stored).
+    d.P.setZero();
+    std::vector<int> glue_row_of_dof;  // dof -> row in Jg, or -1
+    glue_row_of_dof.assign(static_cast<size_t>(c.nx), -1);
+    for (int i = 0; i < c.ng; ++i)
+      for (int k = 0; k < 3; ++k) glue_row_of_dof[static_cast<size_t>(3 * c.m.glue[static_cast<size_t>(i)].vertex + k)] = 3 * i + k;
+    const auto& H = d.H;
+    for (int col = 0; col < H.outerSize(); ++col) {
+      const int gc = glue_row_of_dof[static_cast<size_t>(col)];
+      for (Eigen::SparseMatrix<double>::InnerIterator itr(H, col); itr; ++itr) {
+        const int row = static_cast<int>(itr.row());
+        const int gr = glue_row_of_dof[static_cast<size_t>(row)];
+        if (gc >= 0) d.P.row(row) += itr.value() * d.Jg.row(gc);
+        if (gr >= 0 && row != col) d.P.row(col) += itr.value() * d.Jg.row(gr);
+      }
+    }
+    // Skeleton block: H_ww = Hs + Jg^T H_GG Jg; gradient g_w += Jg^T g_G.
+    MatX& PG = ns.PG;
+    VecX& gG = ns.gG;
+    PG.resize(3 * c.ng, c.nv);
+    gG.resize(3 * c.ng);
+    for (int i = 0; i < c.ng; ++i)
+      for (int k = 0; k < 3; ++k) {
+        const int dof = 3 * c.m.glue[static_cast<size_t>(i)].vertex + k;
+        PG.row(3 * i + k) = d.P.row(dof);
+        gG[3 * i + k] = d.grad[dof];
+      }
+    d.S = Hs + d.Jg.transpose() * PG;
+    d.g_w += d.Jg.transpose() * gG;
+    // Free-dof system: constrained rows/cols -> identity; B = P on free rows.
+    d.Hff = d.H;
+    {
+      double* val = d.Hff.valuePtr();
+      for (int col = 0; col < d.Hff.outerSize(); ++col) {
+        for (Eigen::SparseMatrix<double>::InnerIterator itr(d.Hff, col); itr; ++itr) {
+          const int row = static_cast<int>(itr.row());
+          if (d.constrained_dof[static_cast<size_t>(row)] || d.constrained_dof[static_cast<size_t>(col)]) {
+            val[&itr.valueRef() - val] = (row == col) ? 1.0 : 0.0;
+          }
+        }
+      }
+    }
+    VecX& gF = ns.gF;
+    gF = d.grad;
+    for (int i = 0; i < c.nx; ++i)
+      if (d.constrained_dof[static_cast<size_t>(i)]) {
+        gF[i] = 0.0;
+        d.P.row(i).setZero();
+      }
+    // Residual check (free skin dofs and non-imposed skeleton dofs).
+    double resid = gF.cwiseAbs().maxCoeff();
+    for (int k = 0; k < c.nv; ++k) {
+      const int j = k - c.base;
+      if (j >= 0 && rs.joint[j] == Dof::kImposed) continue;
+      resid = std::max(resid, std::abs(d.g_w[k]));
+    }
+    ns.resid = resid;
+  return ns;
+}
+
 struct NewtonResult {
   int iterations = 0;
   bool converged = false;
@@ -168,65 +249,12 @@ NewtonResult solveRound(const Ctx& c, const VecX& q_start, const RoundSetup& rs,
   const double step_tol = std::max(opt.step_tolerance_m, 1e-9);
   for (int it = 0; it < opt.max_iterations; ++it) {
     double t0 = nowSeconds();
-    setGlueDofs(c, q_start, w, y, true);
-    const double e_skin = fem::incrementalPotentialGradientHessian(skin, d.fem, y, d.grad, &d.H);
-    MatX Hs;
-    const double phi_r = skeletonPotential(c, rs, w, &d.g_w, &Hs);
-    const double phi = e_skin + phi_r;
-    // P = H Jfull restricted: rows of every dof coupled to a glue dof (H symmetric, lower stored).
-    d.P.setZero();
-    std::vector<int> glue_row_of_dof;  // dof -> row in Jg, or -1
-    glue_row_of_dof.assign(static_cast<size_t>(c.nx), -1);
-    for (int i = 0; i < c.ng; ++i)
-      for (int k = 0; k < 3; ++k) glue_row_of_dof[static_cast<size_t>(3 * c.m.glue[static_cast<size_t>(i)].vertex + k)] = 3 * i + k;
-    const auto& H = d.H;
-    for (int col = 0; col < H.outerSize(); ++col) {
-      const int gc = glue_row_of_dof[static_cast<size_t>(col)];
-      for (Eigen::SparseMatrix<double>::InnerIterator itr(H, col); itr; ++itr) {
-        const int row = static_cast<int>(itr.row());
-        const int gr = glue_row_of_dof[static_cast<size_t>(row)];
-        if (gc >= 0) d.P.row(row) += itr.value() * d.Jg.row(gc);
-        if (gr >= 0 && row != col) d.P.row(col) += itr.value() * d.Jg.row(gr);
-      }
-    }
-    // Skeleton block: H_ww = Hs + Jg^T H_GG Jg; gradient g_w += Jg^T g_G.
-    MatX PG(3 * c.ng, c.nv);
-    VecX gG(3 * c.ng);
-    for (int i = 0; i < c.ng; ++i)
-      for (int k = 0; k < 3; ++k) {
-        const int dof = 3 * c.m.glue[static_cast<size_t>(i)].vertex + k;
-        PG.row(3 * i + k) = d.P.row(dof);
-        gG[3 * i + k] = d.grad[dof];
-      }
-    d.S = Hs + d.Jg.transpose() * PG;
-    d.g_w += d.Jg.transpose() * gG;
-    // Free-dof system: constrained rows/cols -> identity; B = P on free rows.
-    d.Hff = d.H;
-    {
-      double* val = d.Hff.valuePtr();
-      for (int col = 0; col < d.Hff.outerSize(); ++col) {
-        for (Eigen::SparseMatrix<double>::InnerIterator itr(d.Hff, col); itr; ++itr) {
-          const int row = static_cast<int>(itr.row());
-          if (d.constrained_dof[static_cast<size_t>(row)] || d.constrained_dof[static_cast<size_t>(col)]) {
-            val[&itr.valueRef() - val] = (row == col) ? 1.0 : 0.0;
-          }
-        }
-      }
-    }
-    VecX gF = d.grad;
-    for (int i = 0; i < c.nx; ++i)
-      if (d.constrained_dof[static_cast<size_t>(i)]) {
-        gF[i] = 0.0;
-        d.P.row(i).setZero();
-      }
-    // Residual check (free skin dofs and non-imposed skeleton dofs).
-    double resid = gF.cwiseAbs().maxCoeff();
-    for (int k = 0; k < c.nv; ++k) {
-      const int j = k - c.base;
-      if (j >= 0 && rs.joint[j] == Dof::kImposed) continue;
-      resid = std::max(resid, std::abs(d.g_w[k]));
-    }
+    NewtonSystem ns = assembleNewtonSystem(c, q_start, rs, w, y);
+    const double phi = ns.phi;
+    const double resid = ns.resid;
     res.residual = resid;
+    const VecX& gF = ns.gF;
+    const VecX& gG = ns.gG;
     rep.assembly_s += nowSeconds() - t0;
     if (!std::isfinite(resid)) throwNumerical(what + ": non-finite gradient at Newton iteration " + std::to_string(it));
     if (resid <= force_tol) {
