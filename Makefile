@@ -1,12 +1,12 @@
 # skinbot build wrapper. The two set-up commands of the README:
-#   make demo   installs dependencies, builds Release, designs and reports the beetle walk
+#   make demo   installs dependencies, builds the skinbot command (Release), runs the beetle walk scenario
 #   make test   installs dependencies, builds, runs the test suite
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 DEMO_OUT ?= runs/beetle_walk
 CTEST_ARGS ?=
 
-.PHONY: all deps configure build demo test bench format clean
+.PHONY: all deps configure build build-cli demo test bench format clean
 
 all: build
 
@@ -19,7 +19,10 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
-demo: build
+build-cli: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target skinbot
+
+demo: build-cli
 	@OPENBLAS_NUM_THREADS=$(JOBS) $(BUILD_DIR)/src/skinbot run examples/beetle_walk.toml --out $(DEMO_OUT)
 	@echo "run directory: $(abspath $(DEMO_OUT))"
 
