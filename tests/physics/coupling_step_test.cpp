@@ -288,3 +288,65 @@ TEST(CoupledStep, ImposedAnglesAreFollowedAndTheirTorqueIsReported) {
   EXPECT_LT(d.tau[0], 0.0);
   EXPECT_GT(std::abs(d.tau[0]), 0.3 * 9.81 * 0.05 * 0.5);
 }
+
+TEST(Condensation, AffineMapsPredictTheLinearizedStep) {
+  Fixture f = legFixture(true, true, false, 1e5);
+  cp::CoupledData d(f.model, f.q0);
+  d.v << 0.05, 0.0, -0.02, 0.1, 0.2, -0.05, 0.5;
+  const auto& sk = f.model.skeleton;
+  // Contact vertices: a few outer vertices of the lower half; selected: others, not glued.
+  std::vector<char> glued(f.model.skin.numVertices(), 0);
+  for (const auto& g : f.model.glue) glued[g.vertex] = 1;
+  std::vector<int> contact, selected;
+  for (int v = 0; v < f.model.skin.numVertices() && (contact.size() < 6 || selected.size() < 5); ++v) {
+    if (glued[v]) continue;
+    if (contact.size() < 6 && v % 7 == 0) contact.push_back(v);
+    else if (selected.size() < 5 && v % 5 == 0) selected.push_back(v);
+  }
+  const cp::CondensedFrame cf = cp::condenseFrame(f.model, d, contact, selected);
+  ASSERT_EQ(cf.DQ_tau.rows(), sk.nv());
+  ASSERT_EQ(cf.DQ_f.cols(), 3 * static_cast<int>(contact.size()));
+  // A small torque and small contact forces, applied through the full step (one Newton iteration).
+  const VecX tau = VecX::Constant(1, 0.05);
+  VecX fc(3 * contact.size());
+  for (int k = 0; k < fc.size(); ++k) fc[k] = 0.02 * std::sin(1.0 + k);
+  cp::Actuation act;
+  act.torque_nm = tau;
+  act.skin_force_n = VecX::Zero(f.model.skin.numDofs());
+  for (size_t k = 0; k < contact.size(); ++k) act.skin_force_n.segment<3>(3 * contact[k]) = fc.segment<3>(3 * k);
+  fem::NewtonOptions one;
+  one.max_iterations = 1;
+  const VecX q_start = d.q;
+  cp::coupledStep(f.model, d, act, one);
+  VecX dq(sk.nv());
+  multibody::difference(sk, q_start, d.q, dq);
+  const VecX dq_pred = cf.dq0 + cf.DQ_tau * tau + cf.DQ_f * fc;
+  EXPECT_LT((dq - dq_pred).norm(), 1e-7 * std::max(1e-3, dq.norm())) << dq.transpose() << "\n" << dq_pred.transpose();
+  const VecX x_pred = cf.x0 + cf.X_tau * tau + cf.X_f * fc;
+  for (size_t k = 0; k < selected.size(); ++k)
+    EXPECT_LT((d.fem.x.segment<3>(3 * selected[k]) - x_pred.segment<3>(3 * k)).norm(), 1e-9) << "vertex " << selected[k];
+  // The torque map is not trivial: the torque moves the knee and, through the skin, the root.
+  EXPECT_GT(std::abs(cf.DQ_tau(6, 0)), 0.0);
+  EXPECT_GT(cf.DQ_tau.topRows(6).norm(), 0.0);
+  // Glue forces: the linearized skin is in force balance. Elastic forces are internal (the
+  // Hessian annihilates translations), so the glue forces plus gravity plus the contact forces
+  // equal the skin's inertial force sum_i m_i (x_i - x_hat_i) / dt^2 over all vertices.
+  std::vector<int> all(f.model.skin.numVertices());
+  for (int v = 0; v < static_cast<int>(all.size()); ++v) all[v] = v;
+  cp::CoupledData d2(f.model, f.q0);
+  d2.v << 0.05, 0.0, -0.02, 0.1, 0.2, -0.05, 0.5;
+  const cp::CondensedFrame cf2 = cp::condenseFrame(f.model, d2, contact, all);
+  const VecX x_all = cf2.x0 + cf2.X_tau * tau + cf2.X_f * fc;
+  const VecX lambda = cf2.l0 + cf2.L_tau * tau + cf2.L_f * fc;
+  const double dt = f.model.timestep_s;
+  Vec3 inertial = Vec3::Zero(), glue_sum = Vec3::Zero(), fsum = Vec3::Zero();
+  for (int v = 0; v < f.model.skin.numVertices(); ++v) {
+    const Vec3 x_hat = d2.fem.x.segment<3>(3 * v) + dt * d2.fem.v.segment<3>(3 * v);
+    inertial += f.model.skin.vertex_mass_kg[v] * (x_all.segment<3>(3 * v) - x_hat) / (dt * dt);
+  }
+  for (int i = 0; i < lambda.size() / 3; ++i) glue_sum += lambda.segment<3>(3 * i);
+  for (int k = 0; k < fc.size() / 3; ++k) fsum += fc.segment<3>(3 * k);
+  const Vec3 gravity = f.model.skin.total_mass_kg * f.model.skeleton.gravity_W;
+  EXPECT_LT((glue_sum + gravity + fsum - inertial).norm(), 1e-6 * std::max(1.0, inertial.norm()))
+      << "glue " << glue_sum.transpose() << " inertial " << inertial.transpose();
+}

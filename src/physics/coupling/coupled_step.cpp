@@ -400,6 +400,12 @@ CoupledStepReport coupledStep(const CoupledModel& m, CoupledData& d, const Actua
   T.x_ref = d.fem.x;
   T.x_hat = d.fem.x + c.dt * d.fem.v;
   VecX base_force = m.skin.gravity_force_W;
+  if (act.skin_force_n.size() != 0) {
+    if (act.skin_force_n.size() != c.nx)
+      throwBadInput(what + ": skin_force_n has " + std::to_string(act.skin_force_n.size()) + " entries, expected 3 #V = " +
+                    std::to_string(c.nx));
+    base_force += act.skin_force_n;
+  }
 
   // ---- contact: initial active set ----
   const double gz = m.contact.ground_z_m;
@@ -561,6 +567,108 @@ CoupledStepReport coupledStep(const CoupledModel& m, CoupledData& d, const Actua
   rep.total_s = nowSeconds() - t_start;
   d.last = rep;
   return rep;
+}
+
+CondensedFrame condenseFrame(const CoupledModel& m, CoupledData& d, const std::vector<int>& contact,
+                             const std::vector<int>& selected) {
+  const double t_start = nowSeconds();
+  const auto& sk = m.skeleton;
+  Ctx c{m, d, m.timestep_s, sk.nv(), m.skin.numDofs(), static_cast<int>(m.glue.size()), sk.numJoints(),
+        sk.floating_base ? 6 : 0};
+  for (int v : contact) {
+    if (v < 0 || v >= m.skin.numVertices()) throwBadInput("condenseFrame: contact vertex " + std::to_string(v) + " out of range");
+    if (d.glue_dof[static_cast<size_t>(3 * v)]) throwBadInput("condenseFrame: contact vertex " + std::to_string(v) + " is a glue vertex");
+  }
+  for (int v : selected)
+    if (v < 0 || v >= m.skin.numVertices()) throwBadInput("condenseFrame: selected vertex " + std::to_string(v) + " out of range");
+  CondensedFrame cf;
+  double t0 = nowSeconds();
+  mb::massMatrix(sk, d.mb, d.q);
+  mb::biasForces(sk, d.mb, d.q, d.v);
+  RoundSetup rs;
+  rs.joint.assign(static_cast<size_t>(c.nj), Dof::kTorque);
+  rs.joint_torque = VecX::Zero(c.nj);  // tau enters linearly below
+  rs.joint_target_step = VecX::Zero(c.nj);
+  fem::IncrementalPotentialTerms& T = d.fem.terms;
+  T.inertia_weight = 1.0 / (c.dt * c.dt);
+  T.mass_damping_weight = m.skin.rayleigh_alpha_per_s / c.dt;
+  T.stiffness_damping_weight = 0.0;
+  T.x_ref = d.fem.x;
+  T.x_hat = d.fem.x + c.dt * d.fem.v;
+  T.force = m.skin.gravity_force_W;
+  d.constrained_dof = d.glue_dof;
+  VecX w = c.dt * d.v;
+  VecX y = T.x_hat;
+  NewtonSystem ns = assembleNewtonSystem(c, d.q, rs, w, y);
+  cf.assembly_s = nowSeconds() - t0;
+  t0 = nowSeconds();
+  if (!d.factor.analyzed()) d.factor.analyze(d.Hff);
+  d.factor.factorize(d.Hff);
+  cf.factorization_s = nowSeconds() - t0;
+  // One multi-column solve: [B | g_F | E_f] (nv + 1 + 3 #contact columns).
+  t0 = nowSeconds();
+  const int nc = static_cast<int>(contact.size());
+  MatX rhs = MatX::Zero(c.nx, c.nv + 1 + 3 * nc);
+  rhs.leftCols(c.nv) = d.P;
+  rhs.col(c.nv) = ns.gF;
+  for (int k = 0; k < nc; ++k)
+    for (int a = 0; a < 3; ++a) rhs(3 * contact[static_cast<size_t>(k)] + a, c.nv + 1 + 3 * k + a) = 1.0;
+  const MatX sol = d.factor.solve(rhs);
+  cf.solve_s = nowSeconds() - t0;
+  const MatX Y = sol.leftCols(c.nv);
+  const VecX z = sol.col(c.nv);
+  const MatX Z = sol.rightCols(3 * nc);
+  const MatX Sc = d.S - d.P.transpose() * Y;
+  const Eigen::LDLT<MatX> ldlt(Sc);
+  // dw = Sc^-1 (-g_w + B^T z + E_tau tau - B^T Z f); dy_F = -z + Z f - Y dw.
+  MatX E_tau = MatX::Zero(c.nv, c.nj);
+  for (int j = 0; j < c.nj; ++j) E_tau(c.base + j, j) = 1.0;
+  const VecX dw0 = ldlt.solve(VecX(-d.g_w + d.P.transpose() * z));
+  const MatX DW_tau = ldlt.solve(E_tau);
+  const MatX DW_f = ldlt.solve(MatX(-d.P.transpose() * Z));
+  // Tangent step: dq = w + dw (w = dt v, the predictor).
+  cf.dq0 = w + dw0;
+  cf.DQ_tau = DW_tau;
+  cf.DQ_f = DW_f;
+  // Skin dofs: free ones from dy_F, glue ones from the glue Jacobian.
+  auto skinDelta = [&](const VecX& dw, const VecX& dyF) {
+    VecX dy = dyF;
+    const VecX dyg = d.Jg * dw;
+    for (int i = 0; i < c.ng; ++i) dy.segment<3>(3 * m.glue[static_cast<size_t>(i)].vertex) = dyg.segment<3>(3 * i);
+    return dy;
+  };
+  const int ns_sel = static_cast<int>(selected.size());
+  cf.x0.resize(3 * ns_sel);
+  cf.X_tau.resize(3 * ns_sel, c.nj);
+  cf.X_f.resize(3 * ns_sel, 3 * nc);
+  const VecX dy0 = skinDelta(dw0, VecX(-z - Y * dw0));
+  for (int k = 0; k < ns_sel; ++k) cf.x0.segment<3>(3 * k) = y.segment<3>(3 * selected[static_cast<size_t>(k)]) + dy0.segment<3>(3 * selected[static_cast<size_t>(k)]);
+  MatX DY_tau(c.nx, c.nj), DY_f(c.nx, 3 * nc);
+  for (int j = 0; j < c.nj; ++j) DY_tau.col(j) = skinDelta(DW_tau.col(j), VecX(-Y * DW_tau.col(j)));
+  for (int k = 0; k < 3 * nc; ++k) DY_f.col(k) = skinDelta(DW_f.col(k), VecX(Z.col(k) - Y * DW_f.col(k)));
+  for (int k = 0; k < ns_sel; ++k) {
+    cf.X_tau.middleRows<3>(3 * k) = DY_tau.middleRows<3>(3 * selected[static_cast<size_t>(k)]);
+    cf.X_f.middleRows<3>(3 * k) = DY_f.middleRows<3>(3 * selected[static_cast<size_t>(k)]);
+  }
+  // Glue forces: lambda = g_G + (rows G of H) dy, linearized.
+  auto glueRows = [&](const MatX& dy) {
+    MatX out = MatX::Zero(3 * c.ng, dy.cols());
+    std::vector<int> row_of(static_cast<size_t>(c.nx), -1);
+    for (int i = 0; i < c.ng; ++i)
+      for (int a = 0; a < 3; ++a) row_of[static_cast<size_t>(3 * m.glue[static_cast<size_t>(i)].vertex + a)] = 3 * i + a;
+    for (int col = 0; col < d.H.outerSize(); ++col)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(d.H, col); it; ++it) {
+        const int row = static_cast<int>(it.row());
+        if (row_of[static_cast<size_t>(row)] >= 0) out.row(row_of[static_cast<size_t>(row)]) += it.value() * dy.row(col);
+        if (row != col && row_of[static_cast<size_t>(col)] >= 0) out.row(row_of[static_cast<size_t>(col)]) += it.value() * dy.row(row);
+      }
+    return out;
+  };
+  cf.l0 = ns.gG + glueRows(dy0);
+  cf.L_tau = glueRows(DY_tau);
+  cf.L_f = glueRows(DY_f);
+  cf.total_s = nowSeconds() - t_start;
+  return cf;
 }
 
 }  // namespace skinbot::physics::coupling

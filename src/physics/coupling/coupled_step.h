@@ -26,6 +26,7 @@ struct Actuation {
   std::vector<JointDrive> drive;  ///< per joint; empty = all kTorque
   VecX torque_nm;                 ///< kTorque joints (N·m); empty = zero
   VecX target_rad;                ///< kServo / kImposed joints: angle at the end of the step
+  VecX skin_force_n;              ///< 3 #V external forces on skin vertices (N, world); empty = none
 };
 
 /// Advances data by model.timestep_s. Throws Error(kBadInput) on size mismatches and
@@ -33,6 +34,27 @@ struct Actuation {
 /// inverts a skin tetrahedron that the line search cannot avoid.
 CoupledStepReport coupledStep(const CoupledModel& model, CoupledData& data, const Actuation& act,
                               const fem::NewtonOptions& newton = {});
+
+/// One frame condensed for the motion optimizer (DESIGN.md "Condensation", seed paper eq. 10):
+/// the step linearized at the current state (one Newton iteration from the predictor, every
+/// joint torque-driven, no contact constraints) as affine functions of the joint torques tau
+/// (nj, N·m) and the forces f on the contact vertices (3 #contact, N, world):
+///   dq     = dq0  + DQ_tau tau  + DQ_f f     (nv: tangent step, q+ = q (+) dq)
+///   x_sel  = x0   + X_tau tau   + X_f f      (3 #selected: positions at the end of the step, m)
+///   lambda = l0   + L_tau tau   + L_f f      (3 #glue: glue force on the skin, N)
+/// Built with one factorization of the free-skin matrix and one multi-column solve with
+/// nv + 3 #contact right-hand sides (the glue is eliminated, so no 3 #glue-column solve).
+struct CondensedFrame {
+  VecX dq0, x0, l0;
+  MatX DQ_tau, DQ_f, X_tau, X_f, L_tau, L_f;
+  double assembly_s = 0, factorization_s = 0, solve_s = 0, total_s = 0;
+};
+
+/// Condenses the next step of `data` (state unchanged). contact_vertices and selected_vertices
+/// are skin vertex indices (glue vertices may be selected, not contact).
+CondensedFrame condenseFrame(const CoupledModel& model, CoupledData& data,
+                             const std::vector<int>& contact_vertices,
+                             const std::vector<int>& selected_vertices);
 
 /// Total mechanical energy (J): skeleton kinetic + gravity, skin kinetic + elastic + gravity.
 double totalEnergy(const CoupledModel& model, CoupledData& data);
