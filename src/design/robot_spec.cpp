@@ -188,6 +188,7 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
   r.skin.density_kg_m3 = skin.number("density_kg_m3", 100, 5000, r.skin.density_kg_m3);
   r.skin.thickness_m = skin.number("thickness_m", 1e-4, 0.1, r.skin.thickness_m);
   r.skin.foot_thickness_m = skin.number("foot_thickness_m", 1e-4, 0.1, r.skin.foot_thickness_m);
+  r.skin.tet_mesh_vertices = skin.integer("tet_mesh_vertices", 200, 500000, r.skin.tet_mesh_vertices);
   for (const ConfigSection& sr : skin.tables("soft_region", true)) {
     SoftRegion reg;
     reg.name = sr.string("name");

@@ -43,6 +43,7 @@ struct SkinSpec {
   double thickness_m = 0.004;         ///< shell thickness
   double foot_thickness_m = 0.008;    ///< shell thickness at the feet
   std::vector<SoftRegion> soft_regions;
+  int tet_mesh_vertices = 14000;      ///< target vertex count of the tetrahedral skin, [200, 500000]
 };
 
 /// One skeleton link with the joint to its parent, in the rest pose.

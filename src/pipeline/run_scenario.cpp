@@ -23,6 +23,8 @@
 #include "pipeline/commands.h"
 #include "pipeline/robot_summary.h"
 #include "pipeline/scenario.h"
+#include "pipeline/skinned_robot.h"
+#include "io/vtk_writer.h"
 #include "report/image.h"
 #include "report/pdf/pdf_writer.h"
 #include "report/render/renderer.h"
@@ -119,6 +121,34 @@ int runCommand(const RunArgs& args) {
     stages_run.push_back("robot");
   }
 
+  // ---- skin: the tetrahedral shell, glue vertices and sole patches ----
+  if (robot.body.shape) {
+    ScopedStage st(times, "skin");
+    SkinnedRobotOptions so;
+    so.skin_vertices = robot.skin.tet_mesh_vertices;
+    const SkinnedRobot sr = buildSkinnedRobot(robot, so);
+    const auto& q = sr.shell.quality;
+    summary["skin_vertices"] = sr.shell.tets.numVertices();
+    summary["skin_tets"] = sr.shell.tets.numTets();
+    summary["glue_vertices"] = static_cast<int>(sr.glue.vertices.size());
+    summary["sole_patches"] = static_cast<int>(sr.soles.size());
+    summary["skin_volume_m3"] = q.volume_m3;
+    summary["skin_shell_mass_kg"] = q.volume_m3 * robot.skin.density_kg_m3;
+    summary["min_dihedral_deg"] = q.min_dihedral_deg;
+    summary["max_dihedral_deg"] = q.max_dihedral_deg;
+    summary["inverted_tets"] = q.inverted_final;
+    summary["skin_thickness_range_m"] = {q.min_thickness_m, q.max_thickness_m};
+    json hist = json::array();
+    for (int c : q.dihedral_histogram) hist.push_back(c);
+    summary["dihedral_histogram_10deg"] = hist;
+    VecXi glue_link = VecXi::Constant(sr.shell.tets.numVertices(), -1);
+    for (const auto& g : sr.glue.vertices) glue_link[g.skin_vertex] = g.link;
+    io::writeFileAtomic(out / "robot" / "skin.vtk",
+                        io::tetMeshToVtk(sr.shell.tets, {{"region", sr.shell.tet_region}}, {}, robot.name + " skin"));
+    outputs["skin_vtk"] = "robot/skin.vtk";
+    stages_run.push_back("skin");
+  }
+
   // ---- renders ----
   const auto body = std::make_shared<const TriMesh>(robot.body_mesh);
   const report::render::Scene scene = report::restPoseScene(robot, body);
@@ -170,8 +200,9 @@ int runCommand(const RunArgs& args) {
 
   // Stages that do not exist yet are listed, not faked.
   stages_missing.push_back({{"stage", "design"},
-                            {"sentence", "skeletal line, template embedding, skin shell with folding regions, "
-                                     "tetrahedral skin, glue vertices, parts and molds"}});
+                            {"sentence", "skeletal line and template embedding on user meshes, folding regions, "
+                                         "clearance check, printable parts and molds (the skin shell, glue vertices "
+                                         "and sole patches above are built)"}});
   stages_missing.push_back({{"stage", "physics"},
                             {"sentence", "coupled skeleton + neo-Hookean skin simulation with frictional contact"}});
   stages_missing.push_back({{"stage", "motion"},

@@ -91,6 +91,34 @@ void BM_CoupledStep_beetle_skinbot(benchmark::State& state) {
   state.counters["nodes"] = sr.model.skin.numVertices();
 }
 
+/// The condensed frame of the standing beetle (contact forces on the sole vertices as
+/// variables) against one numeric factorization of the same skin matrix.
+void BM_Condensation_beetle_skinbot(benchmark::State& state) {
+  const design::RobotSpec robot = design::loadRobot(design::dataDir() / "robots" / "beetle" / "robot.toml");
+  pipeline::SkinnedRobotOptions o;
+  o.skin_vertices = static_cast<int>(state.range(0));
+  const pipeline::SkinnedRobot sr = pipeline::buildSkinnedRobot(robot, o);
+  cp::CoupledData d(sr.model, sr.q0);
+  std::vector<int> contact, selected;
+  for (int v : sr.model.contact.candidates)
+    if (sr.shell.tets.V(v, 2) < 1.5e-3) contact.push_back(v);
+  for (const auto& p : sr.soles) selected.push_back(p.vertices.front());
+  double fact = 0, solve = 0, total = 0;
+  int n = 0;
+  for (auto _ : state) {
+    const cp::CondensedFrame cf = cp::condenseFrame(sr.model, d, contact, selected);
+    fact += cf.factorization_s, solve += cf.solve_s, total += cf.total_s, ++n;
+  }
+  state.counters["factorize_ms"] = 1e3 * fact / n;
+  state.counters["solve_ms"] = 1e3 * solve / n;
+  state.counters["condense_ms"] = 1e3 * total / n;
+  state.counters["condense_per_factorization"] = total / fact;
+  state.counters["rhs"] = static_cast<double>(sr.model.skeleton.nv() + 1 + 3 * contact.size());
+  state.counters["nodes"] = sr.model.skin.numVertices();
+}
+
+BENCHMARK(BM_Condensation_beetle_skinbot)->Arg(3000)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_Condensation_beetle_skinbot)->Arg(14152)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_CoupledStep_leg_skinbot)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(20);
 BENCHMARK(BM_CoupledStep_leg_skinbot)->Arg(90000000)->Unit(benchmark::kMillisecond)->Iterations(20);
 BENCHMARK(BM_CoupledStep_beetleSize_skinbot)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(5);

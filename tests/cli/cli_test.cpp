@@ -81,8 +81,12 @@ TEST(Cli, RunWritesACompleteRunDirectory) {
   EXPECT_EQ(s["robot"], "beetle");
   EXPECT_EQ(s["joints"], 12);
   EXPECT_NEAR(s["weight_kg"].get<double>(), 3.9, 1e-6);
-  EXPECT_TRUE(s.contains("skin_vertices"));
-  EXPECT_TRUE(s["skin_vertices"].is_null()) << "no tetrahedral skin yet: must not be faked";
+  // The tetrahedral skin near the seed paper's counts (beetle: 14,152 vertices, 140 glue).
+  EXPECT_NEAR(s["skin_vertices"].get<double>(), 14152, 0.05 * 14152);
+  EXPECT_NEAR(s["glue_vertices"].get<double>(), 140, 0.2 * 140);
+  EXPECT_EQ(s["inverted_tets"], 0);
+  EXPECT_TRUE(s["per_frame_optimization_s"].is_null()) << "no motion stage yet: must not be faked";
+  EXPECT_TRUE(fs::exists(out / "robot/skin.vtk"));
   EXPECT_FALSE(s["gl_renderer"].get<std::string>().empty());
   EXPECT_GT(s["body_surface_vertices"].get<int>(), 1000);
 
@@ -95,6 +99,7 @@ TEST(Cli, RunWritesACompleteRunDirectory) {
   EXPECT_NE(text.find("beetle"), std::string::npos);
   EXPECT_NE(text.find("3.9"), std::string::npos) << "weight in the summary table";
   EXPECT_NE(text.find("12"), std::string::npos) << "motor joints in the summary table";
+  EXPECT_NE(text.find(std::to_string(s["skin_vertices"].get<int>())), std::string::npos) << "skin vertices in the table";
 
   // Video: H.264, the requested size and frame count.
   const std::string probe = shell("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
