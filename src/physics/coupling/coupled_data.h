@@ -26,7 +26,7 @@ struct CoupledStepReport {
   int saturated_joints = 0;        ///< joints whose torque hit the motor limit
   int stick_contacts = 0, slide_contacts = 0;
   double contact_normal_force_n = 0;  ///< total ground normal force (N)
-  double glue_violation_max_m = 0;  ///< max |x_glue - (R r + t)| before the final projection (m)
+  double glue_violation_max_m = 0;  ///< max |x_glue - (R(q+) r + t(q+))| after the step (m)
   double penetration_max_m = 0;     ///< max depth of a skin vertex below the ground after the step
   double residual_n = 0;            ///< last max |gradient| over free dofs (N)
   double energy_j = 0;              ///< total mechanical energy after the step (J)

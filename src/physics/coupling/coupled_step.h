@@ -1,19 +1,21 @@
 #pragma once
 /// One time step of the two-way coupled skinned robot (DESIGN.md "Coupling", "Contact").
 ///
-/// Unknowns: the skeleton's tangent step w = dt v+ (semi-implicit: M, h and the glue Jacobian
-/// at the start of the step) and the skin positions x+ (backward Euler). The glue constraint
+/// Unknowns: the skeleton's tangent step w = dt v+ (semi-implicit: M and h at the start of the
+/// step) and the skin positions x+ (backward Euler). The glue constraint
 /// C(q, x) = R(q) r + t(q) - x_c = 0 is eliminated rather than kept with Lagrange multipliers:
-/// glue dofs follow the linearized skeleton, x_c = C0 + J w, which gives the same dq, du and
-/// lambda as the KKT system of DESIGN.md (lambda = the skin potential's gradient at the glue
-/// dofs) while the Schur complement needs only nv right-hand sides instead of 3 #glue. The
+/// glue dofs are set to R(q (+) w) r + t(q (+) w) at every Newton iterate (so C = 0 up to
+/// round-off), which gives the same dq, du and lambda per Newton step as the KKT system of
+/// DESIGN.md (lambda = the skin potential's gradient at the glue dofs; checked in
+/// coupling_step_test) while the Schur complement needs only nv right-hand sides instead of
+/// 3 #glue. The
 /// combined potential
 ///   Phi(w, x) = |w - dt v|^2_M / (2 dt^2) + w^T D w / (2 dt) + (h - tau)^T w + E_skin(x)
 /// (plus the implicit servo springs) is minimized by Newton with a backtracking line search.
 /// Ground contact: active-set rounds (seed paper): stick vertices are held (x, y at their
 /// anchor, z on the ground), sliding ones held in z with Coulomb friction mu f_n against the
-/// slip, breaking ones released; at most contact.max_rounds re-solves. After the solve the glue
-/// vertices are projected onto R(q+) r + t(q+), so the constraint drift does not accumulate.
+/// slip, breaking ones released; at most contact.max_rounds re-solves. Friction is the exact
+/// Coulomb cone |f_t| <= mu f_n (not a polyhedral approximation).
 #include "core/types.h"
 #include "physics/coupling/coupled_data.h"
 #include "physics/coupling/coupled_model.h"
