@@ -11,45 +11,59 @@
 
 int main(int argc, char** argv) {
   using namespace skinbot;
-  CLI::App app{"skinbot: computational design of skinned quadruped robots.\n"
-               "Input is files, output is files; see README.md."};
+  CLI::App app{
+      "skinbot: computational design of skinned quadruped robots.\n"
+      "Input is files, output is files; see README.md."};
   app.set_version_flag("--version", std::string(build::kVersion));
   app.require_subcommand(1);
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "debug logging");
 
   pipeline::RunArgs run;
-  auto* run_cmd = app.add_subcommand("run", "run every available stage of a scenario into a run directory");
-  run_cmd->add_option("scenario", run.scenario, "scenario TOML (e.g. examples/beetle_walk.toml)")->required();
-  run_cmd->add_option("--out", run.out_dir, "run directory to write (default: runs/<scenario name>)");
+  auto* run_cmd =
+      app.add_subcommand("run", "run every available stage of a scenario into a run directory");
+  run_cmd->add_option("scenario", run.scenario, "scenario TOML (e.g. examples/beetle_walk.toml)")
+      ->required();
+  run_cmd->add_option("--out", run.out_dir,
+                      "run directory to write (default: runs/<scenario name>)");
 
   pipeline::SimulateArgs sim;
-  auto* sim_cmd = app.add_subcommand("simulate", "simulate the skinned robot (skeleton + FEM skin + ground contact)");
-  sim_cmd->add_option("scenario", sim.scenario, "scenario TOML with a [simulation] table")->required();
+  auto* sim_cmd = app.add_subcommand(
+      "simulate", "simulate the skinned robot (skeleton + FEM skin + ground contact)");
+  sim_cmd->add_option("scenario", sim.scenario, "scenario TOML with a [simulation] table")
+      ->required();
   sim_cmd->add_option("--out", sim.out_dir, "run directory (default: runs/<scenario name>_sim)");
 
   pipeline::ShapeArgs shape;
-  auto* shape_cmd = app.add_subcommand("shape", "mesh a robot's implicit body shape into its body mesh file");
-  shape_cmd->add_option("robot", shape.robot, "robot.toml, its folder, or a built-in robot name")->required();
-  shape_cmd->add_option("--out", shape.out_mesh, "mesh file to write (default: the robot's [body] mesh)");
+  auto* shape_cmd =
+      app.add_subcommand("shape", "mesh a robot's implicit body shape into its body mesh file");
+  shape_cmd->add_option("robot", shape.robot, "robot.toml, its folder, or a built-in robot name")
+      ->required();
+  shape_cmd->add_option("--out", shape.out_mesh,
+                        "mesh file to write (default: the robot's [body] mesh)");
 
   pipeline::CheckMeshArgs check;
-  auto* check_cmd = app.add_subcommand("check-mesh", "report whether a surface mesh is closed, manifold and oriented");
+  auto* check_cmd = app.add_subcommand(
+      "check-mesh", "report whether a surface mesh is closed, manifold and oriented");
   check_cmd->add_option("mesh", check.mesh, "OBJ, STL, PLY or OFF file")->required();
   check_cmd->add_option("--scale", check.scale, "metres per mesh unit")->default_val(1.0);
 
   pipeline::UrdfArgs urdf;
   auto* urdf_cmd = app.add_subcommand("urdf", "write the URDF of a robot's skeleton");
-  urdf_cmd->add_option("robot", urdf.robot, "robot.toml, its folder, or a built-in robot name")->required();
+  urdf_cmd->add_option("robot", urdf.robot, "robot.toml, its folder, or a built-in robot name")
+      ->required();
   urdf_cmd->add_option("--out", urdf.out, "URDF file to write (default: stdout)");
 
   pipeline::ImgdiffArgs diff;
-  auto* diff_cmd = app.add_subcommand("imgdiff", "compare two images: exit 0 within tolerance, 1 outside, 2 on error");
+  auto* diff_cmd = app.add_subcommand(
+      "imgdiff", "compare two images: exit 0 within tolerance, 1 outside, 2 on error");
   diff_cmd->add_option("expected", diff.expected, "expected (golden) image")->required();
   diff_cmd->add_option("actual", diff.actual, "actual image")->required();
-  diff_cmd->add_option("--tolerance", diff.tolerance,
-                       "e.g. 0.001 (fraction of pixels), 0.5%, ssim:0.995, px:0.001,ssim:0.99,threshold:0.1");
-  diff_cmd->add_option("--out", diff.out_dir, "write expected/actual/diff PNGs and index.html here on failure");
+  diff_cmd->add_option(
+      "--tolerance", diff.tolerance,
+      "e.g. 0.001 (fraction of pixels), 0.5%, ssim:0.995, px:0.001,ssim:0.99,threshold:0.1");
+  diff_cmd->add_option("--out", diff.out_dir,
+                       "write expected/actual/diff PNGs and index.html here on failure");
 
   try {
     app.parse(argc, argv);

@@ -9,11 +9,11 @@ namespace skinbot {
 
 /// What kind of failure, so the CLI can pick the exit code and callers can react.
 enum class ErrorKind {
-  kBadInput,       ///< user input is wrong (file, key, value, mesh): exit code 2
-  kIo,             ///< a file could not be read or written: exit code 2
-  kNumerical,      ///< a solver failed (not converged, NaN, infeasible): exit code 2
-  kInternal,       ///< a broken invariant inside skinbot: exit code 2
-  kCheckFailed,    ///< a requested check failed (e.g. image diff): exit code 1
+  kBadInput,     ///< user input is wrong (file, key, value, mesh): exit code 2
+  kIo,           ///< a file could not be read or written: exit code 2
+  kNumerical,    ///< a solver failed (not converged, NaN, infeasible): exit code 2
+  kInternal,     ///< a broken invariant inside skinbot: exit code 2
+  kCheckFailed,  ///< a requested check failed (e.g. image diff): exit code 1
 };
 
 class Error : public std::runtime_error {
@@ -26,9 +26,15 @@ class Error : public std::runtime_error {
 };
 
 /// Shorthands that read well at the throw site.
-[[noreturn]] inline void throwBadInput(const std::string& m) { throw Error(ErrorKind::kBadInput, m); }
+[[noreturn]] inline void throwBadInput(const std::string& m) {
+  throw Error(ErrorKind::kBadInput, m);
+}
 [[noreturn]] inline void throwIo(const std::string& m) { throw Error(ErrorKind::kIo, m); }
-[[noreturn]] inline void throwNumerical(const std::string& m) { throw Error(ErrorKind::kNumerical, m); }
-[[noreturn]] inline void throwInternal(const std::string& m) { throw Error(ErrorKind::kInternal, m); }
+[[noreturn]] inline void throwNumerical(const std::string& m) {
+  throw Error(ErrorKind::kNumerical, m);
+}
+[[noreturn]] inline void throwInternal(const std::string& m) {
+  throw Error(ErrorKind::kInternal, m);
+}
 
 }  // namespace skinbot

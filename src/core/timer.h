@@ -27,7 +27,8 @@ class ScopedStage {
   /// Records the elapsed time once; returns it in seconds.
   double stop() {
     if (!times_) return 0.0;
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     times_->add(stage_, s);
     times_ = nullptr;
     return s;

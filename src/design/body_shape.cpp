@@ -14,7 +14,8 @@ using io::ConfigSection;
 namespace {
 Mat3 rpyDeg(const Vec3& rpy) {
   constexpr double d = std::numbers::pi / 180.0;
-  return (Eigen::AngleAxisd(rpy.z() * d, Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y() * d, Vec3::UnitY()) *
+  return (Eigen::AngleAxisd(rpy.z() * d, Vec3::UnitZ()) *
+          Eigen::AngleAxisd(rpy.y() * d, Vec3::UnitY()) *
           Eigen::AngleAxisd(rpy.x() * d, Vec3::UnitX()))
       .toRotationMatrix();
 }
@@ -89,7 +90,9 @@ BodyShape loadBodyShape(const fs::path& file, const RobotSpec& robot) {
     const Vec3 off = c.vec3("offset_m", -1, 1, Vec3::Zero());
     Vec3 o = off;
     if (!l.leg.empty() && l.leg.find("right") != std::string::npos) o.y() = -o.y();
-    add(capsule(name, l.startW() - ea * l.direction_W + o, l.endW() + eb * l.direction_W + o, ra, rb), c);
+    add(capsule(name, l.startW() - ea * l.direction_W + o, l.endW() + eb * l.direction_W + o, ra,
+                rb),
+        c);
   };
   for (const ConfigSection& c : s.tables("limb", true)) {
     const std::string leg_link = c.string("link");
@@ -99,7 +102,9 @@ BodyShape loadBodyShape(const fs::path& file, const RobotSpec& robot) {
       alongLink(c, l, l.name);
       ++found;
     }
-    if (found == 0) c.fail("link", "no leg link named '" + leg_link + "' in template '" + robot.template_name + "'");
+    if (found == 0)
+      c.fail("link",
+             "no leg link named '" + leg_link + "' in template '" + robot.template_name + "'");
     c.finish();
   }
   for (const ConfigSection& c : s.tables("link", true)) {
@@ -115,8 +120,8 @@ BodyShape loadBodyShape(const fs::path& file, const RobotSpec& robot) {
   for (const auto& reg : robot.skin.soft_regions)
     for (const auto& pn : reg.primitives)
       if (!names.count(pn))
-        throwBadInput(robot.file.string() + ": skin soft region '" + reg.name + "' names primitive '" + pn +
-                      "' which is not in " + file.string());
+        throwBadInput(robot.file.string() + ": skin soft region '" + reg.name +
+                      "' names primitive '" + pn + "' which is not in " + file.string());
   return out;
 }
 

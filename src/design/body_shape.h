@@ -10,8 +10,8 @@
 namespace skinbot::design {
 
 struct BodyShape {
-  mesh::ImplicitShape shape;         ///< in world coordinates at rest (m)
-  mesh::ImplicitMeshOptions meshing; ///< grid cell size and smoothing for meshing
+  mesh::ImplicitShape shape;          ///< in world coordinates at rest (m)
+  mesh::ImplicitMeshOptions meshing;  ///< grid cell size and smoothing for meshing
 };
 
 /// Loads a shape file. Primitive coordinates are in the body frame (origin at the torso

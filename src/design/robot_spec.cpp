@@ -70,7 +70,8 @@ Vec3 mirrorAxis(const Vec3& a) { return Vec3(-a.x(), a.y(), -a.z()); }
 /// Inertia (about the centre) of a solid box with edge lengths (l along d, w, w) (kg·m²),
 /// world axes.
 Mat3 boxInertia(double m, double l, double w, double h, const Vec3& d) {
-  const Vec3 diag(m / 12.0 * (w * w + h * h), m / 12.0 * (l * l + h * h), m / 12.0 * (l * l + w * w));
+  const Vec3 diag(m / 12.0 * (w * w + h * h), m / 12.0 * (l * l + h * h),
+                  m / 12.0 * (l * l + w * w));
   // Frame with x along d.
   Vec3 x = d.normalized();
   Vec3 helper = std::abs(x.z()) < 0.9 ? Vec3::UnitZ() : Vec3::UnitY();
@@ -142,7 +143,8 @@ fs::path resolveRobotFile(const std::string& ref, const fs::path& base_dir) {
   std::string names;
   if (fs::exists(dataDir() / "robots"))
     for (const auto& e : fs::directory_iterator(dataDir() / "robots"))
-      if (fs::exists(e.path() / "robot.toml")) names += (names.empty() ? "" : ", ") + e.path().filename().string();
+      if (fs::exists(e.path() / "robot.toml"))
+        names += (names.empty() ? "" : ", ") + e.path().filename().string();
   throwBadInput("robot '" + ref + "' is neither a robot.toml file (looked at '" + p.string() +
                 "') nor a built-in robot (built-in: " + names + ")");
 }
@@ -165,7 +167,8 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
   if (body.has("shape")) r.body.shape = body.file("shape", true);
   if (body.has("size_m")) r.body.declared_size_m = body.vec3("size_m", 0.01, 10.0);
   if (body.has("scale") && body.has("length_m"))
-    body.fail("length_m", "give either 'scale' (m per mesh unit) or 'length_m' (body length), not both");
+    body.fail("length_m",
+              "give either 'scale' (m per mesh unit) or 'length_m' (body length), not both");
   r.body.scale = body.number("scale", 1e-6, 1e6, 1.0);
   if (body.has("length_m")) r.body.length_m = body.number("length_m", 0.01, 10.0);
   body.finish();
@@ -188,7 +191,8 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
   r.skin.density_kg_m3 = skin.number("density_kg_m3", 100, 5000, r.skin.density_kg_m3);
   r.skin.thickness_m = skin.number("thickness_m", 1e-4, 0.1, r.skin.thickness_m);
   r.skin.foot_thickness_m = skin.number("foot_thickness_m", 1e-4, 0.1, r.skin.foot_thickness_m);
-  r.skin.tet_mesh_vertices = skin.integer("tet_mesh_vertices", 200, 500000, r.skin.tet_mesh_vertices);
+  r.skin.tet_mesh_vertices =
+      skin.integer("tet_mesh_vertices", 200, 500000, r.skin.tet_mesh_vertices);
   for (const ConfigSection& sr : skin.tables("soft_region", true)) {
     SoftRegion reg;
     reg.name = sr.string("name");
@@ -226,18 +230,22 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
   const auto widths = sk.numbers("leg_link_widths_m", 0.002, 1.0);
   if (lengths.size() != tpl.leg.size())
     sk.fail("leg_link_lengths_m", "template '" + tname + "' has " + std::to_string(tpl.leg.size()) +
-                                      " leg links, got " + std::to_string(lengths.size()) + " lengths");
+                                      " leg links, got " + std::to_string(lengths.size()) +
+                                      " lengths");
   if (widths.size() != tpl.leg.size())
     sk.fail("leg_link_widths_m", "template '" + tname + "' has " + std::to_string(tpl.leg.size()) +
-                                     " leg links, got " + std::to_string(widths.size()) + " widths");
+                                     " leg links, got " + std::to_string(widths.size()) +
+                                     " widths");
   std::vector<Vec3> directions;
   if (sk.has("leg_link_directions")) {
     const auto d = sk.numbers("leg_link_directions", -1, 1);
     if (d.size() != 3 * tpl.leg.size())
-      sk.fail("leg_link_directions", "expected " + std::to_string(3 * tpl.leg.size()) + " numbers (x, y, z per leg link)");
+      sk.fail("leg_link_directions",
+              "expected " + std::to_string(3 * tpl.leg.size()) + " numbers (x, y, z per leg link)");
     for (size_t i = 0; i < tpl.leg.size(); ++i) {
       Vec3 v(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
-      if (v.norm() < 1e-9) sk.fail("leg_link_directions", "leg link " + std::to_string(i) + " has a zero direction");
+      if (v.norm() < 1e-9)
+        sk.fail("leg_link_directions", "leg link " + std::to_string(i) + " has a zero direction");
       directions.push_back(v.normalized());
     }
   } else {
@@ -323,8 +331,8 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
     const auto len = c.numbers("link_lengths_m", 0.005, 5.0);
     const auto wid = c.numbers("link_widths_m", 0.002, 1.0);
     if (static_cast<int>(len.size()) != joints || static_cast<int>(wid.size()) != joints)
-      c.fail("link_lengths_m", "template '" + tname + "' has " + std::to_string(joints) + " " + kind +
-                                   " joints: give that many lengths and widths");
+      c.fail("link_lengths_m", "template '" + tname + "' has " + std::to_string(joints) + " " +
+                                   kind + " joints: give that many lengths and widths");
     c.finish();
     for (int s = 0; s < joints; ++s) {
       SkeletonLink l;
@@ -395,7 +403,8 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
     const double vol = l.length_m * l.width_m * h * fill;
     l.printed_mass_kg = r.resin_density_kg_m3 * vol;
     const Vec3 c = l.midW();
-    sums[i].add(l.printed_mass_kg, c, boxInertia(l.printed_mass_kg, l.length_m, l.width_m, h, l.direction_W));
+    sums[i].add(l.printed_mass_kg, c,
+                boxInertia(l.printed_mass_kg, l.length_m, l.width_m, h, l.direction_W));
     parts += l.printed_mass_kg;
     if (l.motor) {
       // The servo body sits in the parent link at the joint (its horn drives this link).
@@ -420,10 +429,14 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
     // Payload (controller board, battery) as a box filling 60% of the torso around its centre.
     SkeletonLink& t = r.links[0];
     t.payload_mass_kg = payload;
-    const Vec3 c = t.p_WJ + (tpl.spine_joints ? Vec3(0.25 * t.length_m * Vec3::UnitX()) : Vec3(Vec3::Zero()));
-    sums[0].add(payload, c, boxInertia(payload, 0.6 * t.length_m, 0.6 * t.width_m, 0.6 * t.height_m, Vec3::UnitX()));
+    const Vec3 c =
+        t.p_WJ + (tpl.spine_joints ? Vec3(0.25 * t.length_m * Vec3::UnitX()) : Vec3(Vec3::Zero()));
+    sums[0].add(
+        payload, c,
+        boxInertia(payload, 0.6 * t.length_m, 0.6 * t.width_m, 0.6 * t.height_m, Vec3::UnitX()));
   }
-  for (size_t i = 0; i < r.links.size(); ++i) sums[i].finish(r.links[i].mass_kg, r.links[i].p_WCom, r.links[i].I_Com_W);
+  for (size_t i = 0; i < r.links.size(); ++i)
+    sums[i].finish(r.links[i].mass_kg, r.links[i].p_WCom, r.links[i].I_Com_W);
   return r;
 }
 
@@ -436,7 +449,8 @@ physics::multibody::Model toMultibodyModel(const RobotSpec& r) {
     l.name = s.name;
     l.parent = s.parent;
     l.joint_name = s.joint_name;
-    const Vec3 p_parent = s.parent >= 0 ? r.links[static_cast<size_t>(s.parent)].p_WJ : Vec3::Zero();
+    const Vec3 p_parent =
+        s.parent >= 0 ? r.links[static_cast<size_t>(s.parent)].p_WJ : Vec3::Zero();
     l.p_PJ = s.parent >= 0 ? Vec3(s.p_WJ - p_parent) : Vec3::Zero();
     l.R_PJ = Mat3::Identity();
     l.axis_J = s.axis_W;

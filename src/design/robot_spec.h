@@ -20,12 +20,12 @@ namespace skinbot::design {
 /// Hobby servo. Defaults: MG995R (20 kg·cm at 6.4 V; used limit 1.96 N·m).
 struct MotorSpec {
   std::string model = "MG995R";
-  double torque_limit_nm = 1.96;   ///< |tau| limit used by the optimizer (N·m), > 0
-  double stall_torque_nm = 1.96;   ///< datasheet stall torque at `voltage_v` (N·m)
+  double torque_limit_nm = 1.96;  ///< |tau| limit used by the optimizer (N·m), > 0
+  double stall_torque_nm = 1.96;  ///< datasheet stall torque at `voltage_v` (N·m)
   double voltage_v = 6.4;
-  double mass_kg = 0.055;          ///< per motor (kg), > 0
+  double mass_kg = 0.055;                    ///< per motor (kg), > 0
   Vec3 size_m = Vec3(0.0408, 0.020, 0.038);  ///< body size l x w x h (m)
-  double max_speed_rad_s = 7.5;    ///< no-load speed (rad/s)
+  double max_speed_rad_s = 7.5;              ///< no-load speed (rad/s)
 };
 
 /// A part of the skin with a scaled Young's modulus (e.g. the monster's tail and belly at 15%).
@@ -43,32 +43,33 @@ struct SkinSpec {
   double thickness_m = 0.004;         ///< shell thickness
   double foot_thickness_m = 0.008;    ///< shell thickness at the feet
   std::vector<SoftRegion> soft_regions;
-  int tet_mesh_vertices = 14000;      ///< target vertex count of the tetrahedral skin, [200, 500000]
+  int tet_mesh_vertices = 14000;  ///< target vertex count of the tetrahedral skin, [200, 500000]
 };
 
 /// One skeleton link with the joint to its parent, in the rest pose.
 struct SkeletonLink {
-  std::string name;         ///< e.g. "torso", "front_left_upper_leg", "tail_2"
-  std::string kind;         ///< "torso", "leg", "tail", "head"
-  std::string leg;          ///< "front_left", ... for leg links; empty otherwise
-  int leg_link_index = -1;  ///< index within the template's leg links (0 = at the hip)
-  int parent = -1;          ///< parent link index; -1 for the root (torso)
-  std::string joint_name;   ///< e.g. "front_left_knee"; empty for the root
-  std::string joint_kind;   ///< template joint name, e.g. "knee", "spine", "tail"
-  Vec3 p_WJ = Vec3::Zero(); ///< joint (link frame origin) at rest (m), world
-  Vec3 axis_W = Vec3::UnitZ();  ///< joint axis at rest, world (unit)
-  Vec3 direction_W = Vec3::UnitX();  ///< unit direction from the joint to the link's end, rest
-  double length_m = 0;      ///< joint to end (m); for the torso, its full length
-  double width_m = 0;       ///< printed cross-section (square) width (m)
-  double height_m = 0;      ///< torso only: height (m)
+  std::string name;                     ///< e.g. "torso", "front_left_upper_leg", "tail_2"
+  std::string kind;                     ///< "torso", "leg", "tail", "head"
+  std::string leg;                      ///< "front_left", ... for leg links; empty otherwise
+  int leg_link_index = -1;              ///< index within the template's leg links (0 = at the hip)
+  int parent = -1;                      ///< parent link index; -1 for the root (torso)
+  std::string joint_name;               ///< e.g. "front_left_knee"; empty for the root
+  std::string joint_kind;               ///< template joint name, e.g. "knee", "spine", "tail"
+  Vec3 p_WJ = Vec3::Zero();             ///< joint (link frame origin) at rest (m), world
+  Vec3 axis_W = Vec3::UnitZ();          ///< joint axis at rest, world (unit)
+  Vec3 direction_W = Vec3::UnitX();     ///< unit direction from the joint to the link's end, rest
+  double length_m = 0;                  ///< joint to end (m); for the torso, its full length
+  double width_m = 0;                   ///< printed cross-section (square) width (m)
+  double height_m = 0;                  ///< torso only: height (m)
   double lower_rad = 0, upper_rad = 0;  ///< joint limits
-  bool motor = false;       ///< driven by a servo (all joints of the templates are)
+  bool motor = false;                   ///< driven by a servo (all joints of the templates are)
   // Mass properties (kg, m, kg·m²), world axes at rest, about the link's COM.
   double mass_kg = 0;
   Vec3 p_WCom = Vec3::Zero();
   Mat3 I_Com_W = Mat3::Zero();
   double printed_mass_kg = 0, motor_mass_kg = 0, payload_mass_kg = 0;
-  double start_offset_m = 0;  ///< the printed segment spans [start_offset, start_offset + length] along direction from p_WJ
+  double start_offset_m = 0;  ///< the printed segment spans [start_offset, start_offset + length]
+                              ///< along direction from p_WJ
   [[nodiscard]] Vec3 startW() const { return p_WJ + start_offset_m * direction_W; }
   [[nodiscard]] Vec3 endW() const { return p_WJ + (start_offset_m + length_m) * direction_W; }
   [[nodiscard]] Vec3 midW() const { return 0.5 * (startW() + endW()); }
@@ -76,11 +77,11 @@ struct SkeletonLink {
 
 /// The surface of the robot's body and where it comes from.
 struct BodySpec {
-  std::filesystem::path mesh;          ///< surface mesh file (OBJ/STL/PLY/OFF)
-  double scale = 1.0;                  ///< metres per mesh unit (from `scale` or `length_m`)
-  std::optional<double> length_m;      ///< declared body length (x extent) when scale is derived
+  std::filesystem::path mesh;      ///< surface mesh file (OBJ/STL/PLY/OFF)
+  double scale = 1.0;              ///< metres per mesh unit (from `scale` or `length_m`)
+  std::optional<double> length_m;  ///< declared body length (x extent) when scale is derived
   std::optional<std::filesystem::path> shape;  ///< implicit shape the mesh was generated from
-  std::optional<Vec3> declared_size_m; ///< overall size l x w x h the shape should have
+  std::optional<Vec3> declared_size_m;         ///< overall size l x w x h the shape should have
 };
 
 struct RobotSpec {
@@ -89,19 +90,19 @@ struct RobotSpec {
   BodySpec body;
   MotorSpec motor;
   SkinSpec skin;
-  double total_mass_kg = 0;        ///< target weight incl. skin (kg)
+  double total_mass_kg = 0;  ///< target weight incl. skin (kg)
   double resin_density_kg_m3 = 1150.0;
-  double print_infill = 0.4;       ///< solid fraction of printed links, (0, 1]
-  double root_height_m = 0;        ///< torso centre above ground at rest (derived)
-  TriMesh body_mesh;               ///< body surface in metres, rest pose (empty if not loaded)
-  double skin_area_m2 = 0;         ///< body surface area (m²)
+  double print_infill = 0.4;         ///< solid fraction of printed links, (0, 1]
+  double root_height_m = 0;          ///< torso centre above ground at rest (derived)
+  TriMesh body_mesh;                 ///< body surface in metres, rest pose (empty if not loaded)
+  double skin_area_m2 = 0;           ///< body surface area (m²)
   double skin_mass_estimate_kg = 0;  ///< area x thickness x density until the design stage
-  double foot_zone_height_m = 0;   ///< below this height the skin is foot_thickness_m thick
-  std::vector<SkeletonLink> links; ///< parents before children; links[0] is the torso
+  double foot_zone_height_m = 0;     ///< below this height the skin is foot_thickness_m thick
+  std::vector<SkeletonLink> links;   ///< parents before children; links[0] is the torso
 
   [[nodiscard]] int numMotorJoints() const;
   [[nodiscard]] int linkIndex(const std::string& name) const;  ///< -1 if absent
-  [[nodiscard]] double skeletonMassKg() const;  ///< sum of link masses (no skin)
+  [[nodiscard]] double skeletonMassKg() const;                 ///< sum of link masses (no skin)
 };
 
 /// Loads and validates robot.toml (and its template). Errors name the file, line and key.
@@ -115,7 +116,8 @@ RobotSpec loadRobot(const std::filesystem::path& robot_toml, bool load_mesh = tr
 
 /// Resolves a robot reference: an existing path to a robot.toml or its folder, or the
 /// name of a built-in robot (robots/<name>/robot.toml in the data directory).
-std::filesystem::path resolveRobotFile(const std::string& ref, const std::filesystem::path& base_dir);
+std::filesystem::path resolveRobotFile(const std::string& ref,
+                                       const std::filesystem::path& base_dir);
 
 /// The data directory holding robots/ and report_templates/: $SKINBOT_DATA_DIR, else the
 /// source tree, else the installed share directory.

@@ -1,8 +1,8 @@
 #include "io/config.h"
 
 #include <cmath>
-#include <nlohmann/json.hpp>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #define TOML_EXCEPTIONS 1
 #include <toml++/toml.h>
@@ -20,7 +20,8 @@ json convert(const toml::node& node, const std::string& path, std::map<std::stri
   if (const auto* t = node.as_table()) {
     json out = json::object();
     for (const auto& [k, v] : *t) {
-      const std::string sub = path.empty() ? std::string(k.str()) : path + "." + std::string(k.str());
+      const std::string sub =
+          path.empty() ? std::string(k.str()) : path + "." + std::string(k.str());
       out[std::string(k.str())] = convert(v, sub, lines);
     }
     return out;
@@ -36,9 +37,12 @@ json convert(const toml::node& node, const std::string& path, std::map<std::stri
   if (const auto* d = node.as_floating_point()) return d->get();
   if (const auto* b = node.as_boolean()) return b->get();
   std::ostringstream ss;
-  if (const auto* d = node.as_date()) ss << d->get();
-  else if (const auto* t = node.as_time()) ss << t->get();
-  else if (const auto* dt = node.as_date_time()) ss << dt->get();
+  if (const auto* d = node.as_date())
+    ss << d->get();
+  else if (const auto* t = node.as_time())
+    ss << t->get();
+  else if (const auto* dt = node.as_date_time())
+    ss << dt->get();
   return ss.str();  // dates and times: kept as text
 }
 
@@ -87,7 +91,10 @@ ConfigDoc loadToml(const fs::path& file) {
 ConfigSection::ConfigSection(const ConfigDoc& doc) : ConfigSection(doc, "", doc.root.get()) {}
 
 ConfigSection::ConfigSection(const ConfigDoc& doc, std::string path, const json* node)
-    : doc_(&doc), path_(std::move(path)), node_(node), used_(std::make_shared<std::set<std::string>>()) {}
+    : doc_(&doc),
+      path_(std::move(path)),
+      node_(node),
+      used_(std::make_shared<std::set<std::string>>()) {}
 
 ConfigSection::~ConfigSection() = default;
 
@@ -245,7 +252,8 @@ std::vector<ConfigSection> ConfigSection::tables(const std::string& key, bool op
     fail(key, "missing array of tables [[" + keyPath(key) + "]]");
   }
   const json& j = (*node_)[key];
-  if (!j.is_array()) fail(key, "expected an array of tables [[" + keyPath(key) + "]], got " + typeName(j));
+  if (!j.is_array())
+    fail(key, "expected an array of tables [[" + keyPath(key) + "]], got " + typeName(j));
   for (size_t i = 0; i < j.size(); ++i) {
     if (!j[i].is_object()) fail(key, "element " + std::to_string(i) + " is not a table");
     out.emplace_back(*doc_, keyPath(key) + "[" + std::to_string(i) + "]", &j[i]);
@@ -259,7 +267,8 @@ void ConfigSection::finish() const {
     if (used_->count(it.key())) continue;
     std::string allowed;
     for (const auto& k : *used_) allowed += (allowed.empty() ? "" : ", ") + k;
-    fail(it.key(), "unknown key (allowed here: " + (allowed.empty() ? std::string("none") : allowed) + ")");
+    fail(it.key(),
+         "unknown key (allowed here: " + (allowed.empty() ? std::string("none") : allowed) + ")");
   }
 }
 

@@ -1,5 +1,6 @@
 #include "io/mesh_io.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -10,8 +11,6 @@
 #include <sstream>
 #include <unordered_map>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "core/error.h"
 #include "io/atomic_file.h"
@@ -181,7 +180,8 @@ TriMesh readStl(const fs::path& path, const std::string& text, double scale) {
     if (84 + 50ull * n == text.size()) binary = true;
   }
   if (binary) {
-    if (text.size() < 84) throwBadInput("mesh '" + path.string() + "': binary STL shorter than its header");
+    if (text.size() < 84)
+      throwBadInput("mesh '" + path.string() + "': binary STL shorter than its header");
     uint32_t n = 0;
     std::memcpy(&n, text.data() + 80, 4);
     if (84 + 50ull * n != text.size())
@@ -205,7 +205,8 @@ TriMesh readStl(const fs::path& path, const std::string& text, double scale) {
       if (tok.empty()) return;
       if (tok[0] == "vertex") {
         if (tok.size() < 4)
-          throwBadInput("mesh '" + path.string() + "' line " + std::to_string(line) + ": vertex needs 3 coordinates");
+          throwBadInput("mesh '" + path.string() + "' line " + std::to_string(line) +
+                        ": vertex needs 3 coordinates");
         corners.push_back(static_cast<int>(b.v.size()));
         b.v.push_back({parseDouble(tok[1], path, line), parseDouble(tok[2], path, line),
                        parseDouble(tok[3], path, line)});
@@ -241,13 +242,15 @@ TriMesh readPly(const fs::path& path, const std::string& text, double scale) {
     std::istringstream ls(line);
     std::string kw;
     ls >> kw;
-    if (kw == "format") ls >> format;
+    if (kw == "format")
+      ls >> format;
     else if (kw == "element") {
       Element e;
       ls >> e.name >> e.count;
       elems.push_back(e);
     } else if (kw == "property") {
-      if (elems.empty()) throwBadInput("mesh '" + path.string() + "': PLY property before any element");
+      if (elems.empty())
+        throwBadInput("mesh '" + path.string() + "': PLY property before any element");
       Prop p;
       ls >> p.type;
       if (p.type == "list") {
@@ -267,7 +270,9 @@ TriMesh readPly(const fs::path& path, const std::string& text, double scale) {
   auto typeSize = [&](const std::string& t) -> size_t {
     if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
     if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-    if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
+    if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" ||
+        t == "float32")
+      return 4;
     if (t == "double" || t == "float64") return 8;
     throwBadInput("mesh '" + path.string() + "': unknown PLY type '" + t + "'");
   };
@@ -285,11 +290,31 @@ TriMesh readPly(const fs::path& path, const std::string& text, double scale) {
     if (big != (std::endian::native == std::endian::big)) std::reverse(buf, buf + n);
     if (t == "char" || t == "int8") return static_cast<int8_t>(buf[0]);
     if (t == "uchar" || t == "uint8") return buf[0];
-    if (t == "short" || t == "int16") { int16_t x; std::memcpy(&x, buf, 2); return x; }
-    if (t == "ushort" || t == "uint16") { uint16_t x; std::memcpy(&x, buf, 2); return x; }
-    if (t == "int" || t == "int32") { int32_t x; std::memcpy(&x, buf, 4); return x; }
-    if (t == "uint" || t == "uint32") { uint32_t x; std::memcpy(&x, buf, 4); return x; }
-    if (t == "float" || t == "float32") { float x; std::memcpy(&x, buf, 4); return x; }
+    if (t == "short" || t == "int16") {
+      int16_t x;
+      std::memcpy(&x, buf, 2);
+      return x;
+    }
+    if (t == "ushort" || t == "uint16") {
+      uint16_t x;
+      std::memcpy(&x, buf, 2);
+      return x;
+    }
+    if (t == "int" || t == "int32") {
+      int32_t x;
+      std::memcpy(&x, buf, 4);
+      return x;
+    }
+    if (t == "uint" || t == "uint32") {
+      uint32_t x;
+      std::memcpy(&x, buf, 4);
+      return x;
+    }
+    if (t == "float" || t == "float32") {
+      float x;
+      std::memcpy(&x, buf, 4);
+      return x;
+    }
     double x;
     std::memcpy(&x, buf, 8);
     return x;
@@ -308,9 +333,12 @@ TriMesh readPly(const fs::path& path, const std::string& text, double scale) {
         } else {
           const double x = readValue(p.type);
           if (e.name == "vertex") {
-            if (p.name == "x") xyz[0] = x;
-            else if (p.name == "y") xyz[1] = x;
-            else if (p.name == "z") xyz[2] = x;
+            if (p.name == "x")
+              xyz[0] = x;
+            else if (p.name == "y")
+              xyz[1] = x;
+            else if (p.name == "z")
+              xyz[2] = x;
           }
         }
       }
@@ -324,7 +352,8 @@ TriMesh readPly(const fs::path& path, const std::string& text, double scale) {
 
 TriMesh readMesh(const fs::path& path, double scale) {
   if (!(scale > 0) || !std::isfinite(scale))
-    throwBadInput("mesh '" + path.string() + "': scale must be a positive number, got " + std::to_string(scale));
+    throwBadInput("mesh '" + path.string() + "': scale must be a positive number, got " +
+                  std::to_string(scale));
   if (!fs::exists(path)) throwBadInput("mesh file '" + path.string() + "' does not exist");
   const std::string ext = lower(path.extension().string());
   const std::string text = readFile(path);
@@ -373,9 +402,12 @@ std::string meshToBinaryStl(const TriMesh& m, const std::string& header) {
 
 void writeMesh(const fs::path& path, const TriMesh& mesh) {
   const std::string ext = lower(path.extension().string());
-  if (ext == ".obj") writeFileAtomic(path, meshToObj(mesh));
-  else if (ext == ".stl") writeFileAtomic(path, meshToBinaryStl(mesh));
-  else throwBadInput("cannot write mesh '" + path.string() + "': use .obj or .stl");
+  if (ext == ".obj")
+    writeFileAtomic(path, meshToObj(mesh));
+  else if (ext == ".stl")
+    writeFileAtomic(path, meshToBinaryStl(mesh));
+  else
+    throwBadInput("cannot write mesh '" + path.string() + "': use .obj or .stl");
 }
 
 }  // namespace skinbot::io

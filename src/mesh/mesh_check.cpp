@@ -28,13 +28,19 @@ uint64_t edgeKey(int a, int b) {
 std::vector<std::string> MeshReport::problems() const {
   std::vector<std::string> out;
   if (faces == 0) out.push_back("mesh has no faces");
-  if (boundary_edges) out.push_back("open boundary of " + std::to_string(boundary_edges) + " edges");
-  if (nonmanifold_edges) out.push_back(std::to_string(nonmanifold_edges) + " non-manifold edges (more than two faces)");
-  if (nonmanifold_vertices) out.push_back(std::to_string(nonmanifold_vertices) + " non-manifold vertices");
-  if (misoriented_edges) out.push_back(std::to_string(misoriented_edges) + " edges with inconsistent face orientation");
-  if (degenerate_faces) out.push_back(std::to_string(degenerate_faces) + " degenerate (zero-area) faces");
+  if (boundary_edges)
+    out.push_back("open boundary of " + std::to_string(boundary_edges) + " edges");
+  if (nonmanifold_edges)
+    out.push_back(std::to_string(nonmanifold_edges) + " non-manifold edges (more than two faces)");
+  if (nonmanifold_vertices)
+    out.push_back(std::to_string(nonmanifold_vertices) + " non-manifold vertices");
+  if (misoriented_edges)
+    out.push_back(std::to_string(misoriented_edges) + " edges with inconsistent face orientation");
+  if (degenerate_faces)
+    out.push_back(std::to_string(degenerate_faces) + " degenerate (zero-area) faces");
   if (closed() && oriented() && signed_volume_m3 <= 0)
-    out.push_back("faces point inward (signed volume " + std::to_string(signed_volume_m3) + " m^3)");
+    out.push_back("faces point inward (signed volume " + std::to_string(signed_volume_m3) +
+                  " m^3)");
   return out;
 }
 
@@ -79,9 +85,12 @@ MeshReport checkMesh(const TriMesh& m, double degenerate_area) {
   }
   r.edges = static_cast<int>(edges.size());
   for (const auto& [key, e] : edges) {
-    if (e.count == 1) ++r.boundary_edges;
-    else if (e.count > 2) ++r.nonmanifold_edges;
-    else if (e.forward != 1 || e.backward != 1) ++r.misoriented_edges;
+    if (e.count == 1)
+      ++r.boundary_edges;
+    else if (e.count > 2)
+      ++r.nonmanifold_edges;
+    else if (e.forward != 1 || e.backward != 1)
+      ++r.misoriented_edges;
   }
   int referenced = 0;
   for (char u : used) referenced += u;
@@ -116,7 +125,8 @@ MeshReport checkMesh(const TriMesh& m, double degenerate_area) {
         if (!inserted) parent[find(static_cast<int>(i))] = find(it->second);
       }
     int fans = 0;
-    for (size_t i = 0; i < fs.size(); ++i) fans += (find(static_cast<int>(i)) == static_cast<int>(i));
+    for (size_t i = 0; i < fs.size(); ++i)
+      fans += (find(static_cast<int>(i)) == static_cast<int>(i));
     if (fans > 1) ++r.nonmanifold_vertices;
   }
   return r;

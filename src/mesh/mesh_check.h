@@ -23,7 +23,9 @@ struct MeshReport {
   Vec3 bbox_min = Vec3::Zero(), bbox_max = Vec3::Zero();
 
   [[nodiscard]] bool closed() const { return boundary_edges == 0; }
-  [[nodiscard]] bool manifold() const { return nonmanifold_edges == 0 && nonmanifold_vertices == 0; }
+  [[nodiscard]] bool manifold() const {
+    return nonmanifold_edges == 0 && nonmanifold_vertices == 0;
+  }
   [[nodiscard]] bool oriented() const { return misoriented_edges == 0; }
   /// Closed, manifold, consistently and outward oriented, no degenerate faces.
   [[nodiscard]] bool watertight() const {

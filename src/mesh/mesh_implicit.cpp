@@ -16,7 +16,12 @@ namespace {
 // The six tetrahedra of the Kuhn subdivision of a unit cell; corner c has offset
 // (c & 1, (c >> 1) & 1, (c >> 2) & 1). Each is the path 0 -> e_a -> e_a + e_b -> 7.
 constexpr std::array<std::array<int, 4>, 6> kKuhnTets = {{
-    {0, 1, 3, 7}, {0, 1, 5, 7}, {0, 2, 3, 7}, {0, 2, 6, 7}, {0, 4, 5, 7}, {0, 4, 6, 7},
+    {0, 1, 3, 7},
+    {0, 1, 5, 7},
+    {0, 2, 3, 7},
+    {0, 2, 6, 7},
+    {0, 4, 5, 7},
+    {0, 4, 6, 7},
 }};
 
 }  // namespace
@@ -96,8 +101,10 @@ TriMesh meshImplicit(const ImplicitShape& shape, const ImplicitMeshOptions& opt)
           int ni = 0, no = 0;
           for (int c : tet) {
             const int64_t id = corner[c];
-            if (f[static_cast<size_t>(id)] < 0) in[ni++] = id;
-            else out[no++] = id;
+            if (f[static_cast<size_t>(id)] < 0)
+              in[ni++] = id;
+            else
+              out[no++] = id;
           }
           if (ni == 0 || no == 0) continue;
           Vec3 cin = Vec3::Zero(), cout = Vec3::Zero();
@@ -117,7 +124,8 @@ TriMesh meshImplicit(const ImplicitShape& shape, const ImplicitMeshOptions& opt)
           }
         }
       }
-  if (faces.empty()) throwBadInput("implicit shape has no interior at cell size " + std::to_string(h) + " m");
+  if (faces.empty())
+    throwBadInput("implicit shape has no interior at cell size " + std::to_string(h) + " m");
 
   TriMesh mesh;
   mesh.V.resize(static_cast<Eigen::Index>(verts.size()), 3);

@@ -1,9 +1,10 @@
 // skinbot imgdiff.
+#include "report/imgdiff/imgdiff_command.h"
+
 #include <iostream>
 #include <optional>
 
 #include "pipeline/commands.h"
-#include "report/imgdiff/imgdiff_command.h"
 
 namespace skinbot::pipeline {
 

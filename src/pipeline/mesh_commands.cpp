@@ -17,13 +17,14 @@ namespace fs = std::filesystem;
 
 namespace {
 void printReport(const mesh::MeshReport& r) {
-  std::printf("vertices %d, faces %d, edges %d, components %d, Euler characteristic %d\n", r.vertices,
-              r.faces, r.edges, r.components, r.euler_characteristic);
+  std::printf("vertices %d, faces %d, edges %d, components %d, Euler characteristic %d\n",
+              r.vertices, r.faces, r.edges, r.components, r.euler_characteristic);
   std::printf("bounding box %.4f x %.4f x %.4f m, area %.5f m^2, volume %.6f m^3\n",
               r.bbox_max.x() - r.bbox_min.x(), r.bbox_max.y() - r.bbox_min.y(),
               r.bbox_max.z() - r.bbox_min.z(), r.area_m2, r.signed_volume_m3);
   const auto problems = r.problems();
-  if (problems.empty()) std::printf("watertight: closed, manifold, outward oriented, no degenerate faces\n");
+  if (problems.empty())
+    std::printf("watertight: closed, manifold, outward oriented, no degenerate faces\n");
   for (const auto& p : problems) std::printf("problem: %s\n", p.c_str());
 }
 }  // namespace
@@ -32,7 +33,8 @@ int shapeCommand(const ShapeArgs& args) {
   const fs::path file = design::resolveRobotFile(args.robot, fs::current_path());
   const design::RobotSpec robot = design::loadRobot(file, /*load_mesh=*/false);
   if (!robot.body.shape)
-    throwBadInput(file.string() + ": [body] has no 'shape' file to mesh (only built-in shapes are generated)");
+    throwBadInput(file.string() +
+                  ": [body] has no 'shape' file to mesh (only built-in shapes are generated)");
   const design::BodyShape shape = design::loadBodyShape(*robot.body.shape, robot);
   const double t0 = nowSeconds();
   TriMesh m = mesh::meshImplicit(shape.shape, shape.meshing);
@@ -47,7 +49,8 @@ int shapeCommand(const ShapeArgs& args) {
   const fs::path out = args.out_mesh.empty() ? robot.body.mesh : fs::path(args.out_mesh);
   m.V /= robot.body.scale;
   io::writeMesh(out, m);
-  std::printf("wrote %s (%d vertices, %d faces) in %.2f s\n", out.string().c_str(), r.vertices, r.faces, secs);
+  std::printf("wrote %s (%d vertices, %d faces) in %.2f s\n", out.string().c_str(), r.vertices,
+              r.faces, secs);
   return 0;
 }
 

@@ -33,13 +33,14 @@ json robotSummary(const design::RobotSpec& r, const mesh::MeshReport& body) {
   j["template_title"] = r.template_title;
   j["joints"] = r.numMotorJoints();
   j["links"] = static_cast<int>(r.links.size());
-  j["skin_vertices"] = nullptr;   // tetrahedral skin: design stage
-  j["glue_vertices"] = nullptr;   // design stage
+  j["skin_vertices"] = nullptr;             // tetrahedral skin: design stage
+  j["glue_vertices"] = nullptr;             // design stage
   j["per_frame_optimization_s"] = nullptr;  // motion stage
   j["body_surface_vertices"] = body.vertices;
   j["body_surface_faces"] = body.faces;
   auto r3 = [](double x) { return std::round(x * 1e3) / 1e3; };
-  j["body_size_m"] = {r3(body.bbox_max.x() - body.bbox_min.x()), r3(body.bbox_max.y() - body.bbox_min.y()),
+  j["body_size_m"] = {r3(body.bbox_max.x() - body.bbox_min.x()),
+                      r3(body.bbox_max.y() - body.bbox_min.y()),
                       r3(body.bbox_max.z() - body.bbox_min.z())};
   j["body_area_m2"] = std::round(body.area_m2 * 1e4) / 1e4;
   j["body_volume_m3"] = round6(body.signed_volume_m3);
@@ -51,7 +52,8 @@ json robotSummary(const design::RobotSpec& r, const mesh::MeshReport& body) {
                             {"payload", round6(payload)},
                             {"skin_estimate", round6(r.skin_mass_estimate_kg)}};
   j["skin_mass_kg"] = round6(r.skin_mass_estimate_kg);
-  j["skin_mass_method"] = "body surface area x thickness x density (estimate until the tetrahedral skin exists)";
+  j["skin_mass_method"] =
+      "body surface area x thickness x density (estimate until the tetrahedral skin exists)";
   j["standing_height_m"] = round6(r.root_height_m);
   j["motor"] = {{"model", r.motor.model},
                 {"torque_limit_nm", r.motor.torque_limit_nm},
@@ -95,14 +97,15 @@ json jointTable(const design::RobotSpec& r) {
 json linkTable(const design::RobotSpec& r) {
   json rows = json::array();
   for (const auto& l : r.links) {
-    rows.push_back({{"link", l.name},
-                    {"parent", l.parent >= 0 ? r.links[static_cast<size_t>(l.parent)].name : std::string("-")},
-                    {"length_m", round6(l.length_m)},
-                    {"mass_kg", round6(l.mass_kg)},
-                    {"printed_kg", round6(l.printed_mass_kg)},
-                    {"servos_kg", round6(l.motor_mass_kg)},
-                    {"payload_kg", round6(l.payload_mass_kg)},
-                    {"com_m", {round6(l.p_WCom.x()), round6(l.p_WCom.y()), round6(l.p_WCom.z())}}});
+    rows.push_back(
+        {{"link", l.name},
+         {"parent", l.parent >= 0 ? r.links[static_cast<size_t>(l.parent)].name : std::string("-")},
+         {"length_m", round6(l.length_m)},
+         {"mass_kg", round6(l.mass_kg)},
+         {"printed_kg", round6(l.printed_mass_kg)},
+         {"servos_kg", round6(l.motor_mass_kg)},
+         {"payload_kg", round6(l.payload_mass_kg)},
+         {"com_m", {round6(l.p_WCom.x()), round6(l.p_WCom.y()), round6(l.p_WCom.z())}}});
   }
   return rows;
 }

@@ -19,12 +19,12 @@
 #include "io/atomic_file.h"
 #include "io/mesh_io.h"
 #include "io/urdf_writer.h"
+#include "io/vtk_writer.h"
 #include "mesh/mesh_check.h"
 #include "pipeline/commands.h"
 #include "pipeline/robot_summary.h"
 #include "pipeline/scenario.h"
 #include "pipeline/skinned_robot.h"
-#include "io/vtk_writer.h"
 #include "report/image.h"
 #include "report/pdf/pdf_writer.h"
 #include "report/render/renderer.h"
@@ -46,14 +46,16 @@ constexpr View kViews[] = {
     {"perspective", "Three-quarter view: translucent skin over the skeleton (servos in orange).",
      report::render::CameraPreset::kPerspective},
     {"front", "Front view (orthographic).", report::render::CameraPreset::kFront},
-    {"side", "Side view from the robot's right (orthographic).", report::render::CameraPreset::kSide},
+    {"side", "Side view from the robot's right (orthographic).",
+     report::render::CameraPreset::kSide},
     {"top", "Top view (orthographic).", report::render::CameraPreset::kTop},
 };
 
 std::string today() {
   // SOURCE_DATE_EPOCH (reproducible builds) fixes the date for deterministic reports.
   std::time_t t = std::time(nullptr);
-  if (const char* e = std::getenv("SOURCE_DATE_EPOCH"); e && *e) t = static_cast<std::time_t>(std::atoll(e));
+  if (const char* e = std::getenv("SOURCE_DATE_EPOCH"); e && *e)
+    t = static_cast<std::time_t>(std::atoll(e));
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%d", std::gmtime(&t));
   return buf;
@@ -92,8 +94,8 @@ int runCommand(const RunArgs& args) {
   const fs::path log_path = out / "log.txt";
   fs::remove(log_path, ec);
   log::setFileSink(log_path.string());
-  log::info("skinbot " + std::string(build::kVersion) + ": scenario '" + sc.name + "' (" + sc.file.string() +
-            "), robot '" + robot.name + "' (" + robot.file.string() + ")");
+  log::info("skinbot " + std::string(build::kVersion) + ": scenario '" + sc.name + "' (" +
+            sc.file.string() + "), robot '" + robot.name + "' (" + robot.file.string() + ")");
 
   json summary;
   summary["skinbot_version"] = build::kVersion;
@@ -101,8 +103,10 @@ int runCommand(const RunArgs& args) {
   summary["scenario_file"] = fs::absolute(sc.file).lexically_normal().string();
   summary["robot_file"] = fs::absolute(robot.file).lexically_normal().string();
   summary.update(robotSummary(robot, body_report));
-  summary["motion_wish"] = {{"gait", sc.motion.gait},       {"speed_m_s", sc.motion.speed_m_s},
-                            {"cycle_s", sc.motion.cycle_s}, {"cycles", sc.motion.cycles},
+  summary["motion_wish"] = {{"gait", sc.motion.gait},
+                            {"speed_m_s", sc.motion.speed_m_s},
+                            {"cycle_s", sc.motion.cycle_s},
+                            {"cycles", sc.motion.cycles},
                             {"step_height_m", sc.motion.step_height_m},
                             {"timestep_s", sc.motion.timestep_s}};
   json stages_run = json::array(), stages_missing = json::array();
@@ -144,7 +148,8 @@ int runCommand(const RunArgs& args) {
     VecXi glue_link = VecXi::Constant(sr.shell.tets.numVertices(), -1);
     for (const auto& g : sr.glue.vertices) glue_link[g.skin_vertex] = g.link;
     io::writeFileAtomic(out / "robot" / "skin.vtk",
-                        io::tetMeshToVtk(sr.shell.tets, {{"region", sr.shell.tet_region}}, {}, robot.name + " skin"));
+                        io::tetMeshToVtk(sr.shell.tets, {{"region", sr.shell.tet_region}}, {},
+                                         robot.name + " skin"));
     outputs["skin_vtk"] = "robot/skin.vtk";
     stages_run.push_back("skin");
   }
@@ -199,15 +204,19 @@ int runCommand(const RunArgs& args) {
   }
 
   // Stages that do not exist yet are listed, not faked.
-  stages_missing.push_back({{"stage", "design"},
-                            {"sentence", "skeletal line and template embedding on user meshes, folding regions, "
-                                         "clearance check, printable parts and molds (the skin shell, glue vertices "
-                                         "and sole patches above are built)"}});
-  stages_missing.push_back({{"stage", "physics"},
-                            {"sentence", "coupled skeleton + neo-Hookean skin simulation with frictional contact"}});
-  stages_missing.push_back({{"stage", "motion"},
-                            {"sentence", "space-time and frame-by-frame optimization of the " + sc.motion.gait +
-                                         " (torque curves, COP, support polygons)"}});
+  stages_missing.push_back(
+      {{"stage", "design"},
+       {"sentence",
+        "skeletal line and template embedding on user meshes, folding regions, "
+        "clearance check, printable parts and molds (the skin shell, glue vertices "
+        "and sole patches above are built)"}});
+  stages_missing.push_back(
+      {{"stage", "physics"},
+       {"sentence", "coupled skeleton + neo-Hookean skin simulation with frictional contact"}});
+  stages_missing.push_back(
+      {{"stage", "motion"},
+       {"sentence", "space-time and frame-by-frame optimization of the " + sc.motion.gait +
+                        " (torque curves, COP, support polygons)"}});
 
   // ---- report ----
   if (sc.output.report) {
@@ -229,13 +238,15 @@ int runCommand(const RunArgs& args) {
     data["cover_image"] = "renders/perspective.png";
     data["run_dir"] = fs::absolute(out).lexically_normal().string();
     json stage_times = json::array();
-    for (const auto& [k, v] : times.all()) stage_times.push_back({{"stage", k}, {"seconds", std::round(v * 100.0) / 100.0}});
+    for (const auto& [k, v] : times.all())
+      stage_times.push_back({{"stage", k}, {"seconds", std::round(v * 100.0) / 100.0}});
     data["stage_times"] = stage_times;
     json mass_rows = json::array();
-    const std::pair<const char*, const char*> parts[] = {{"printed_parts", "printed parts (resin)"},
-                                                         {"servos", "servos"},
-                                                         {"payload", "payload (controller, battery)"},
-                                                         {"skin_estimate", "skin (estimate)"}};
+    const std::pair<const char*, const char*> parts[] = {
+        {"printed_parts", "printed parts (resin)"},
+        {"servos", "servos"},
+        {"payload", "payload (controller, battery)"},
+        {"skin_estimate", "skin (estimate)"}};
     for (const auto& [key, label] : parts)
       mass_rows.push_back({{"part", label}, {"mass_kg", summary["mass_breakdown_kg"][key]}});
     data["mass_table"] = mass_rows;

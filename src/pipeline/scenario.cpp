@@ -28,8 +28,8 @@ Scenario loadScenario(const std::filesystem::path& file) {
   sc.finish();
 
   const io::ConfigSection m = root.section("motion", true);
-  s.motion.gait = m.choice("gait", {"walk", "trot", "stand", "lift_single", "lift_double", "ankle_fold"},
-                           s.motion.gait);
+  s.motion.gait = m.choice(
+      "gait", {"walk", "trot", "stand", "lift_single", "lift_double", "ankle_fold"}, s.motion.gait);
   s.motion.speed_m_s = m.number("speed_m_s", 0.0, 2.0, s.motion.speed_m_s);
   s.motion.cycle_s = m.number("cycle_s", 1e-3, 60.0, s.motion.cycle_s);
   s.motion.cycles = m.integer("cycles", 1, 100, s.motion.cycles);
@@ -58,7 +58,8 @@ Scenario loadScenario(const std::filesystem::path& file) {
     w.targets_file = sim.file("targets", true);
   }
   w.skin_vertices = sim.integer("skin_vertices", 200, 200000, w.skin_vertices);
-  if (sim.has("youngs_modulus_pa")) w.youngs_modulus_pa = sim.number("youngs_modulus_pa", 1e3, 1e11);
+  if (sim.has("youngs_modulus_pa"))
+    w.youngs_modulus_pa = sim.number("youngs_modulus_pa", 1e3, 1e11);
   w.gravity = sim.boolean("gravity", w.gravity);
   w.contact = sim.boolean("contact", w.contact);
   w.friction_mu = sim.number("friction_mu", 0.0, 5.0, w.friction_mu);

@@ -10,13 +10,13 @@ namespace skinbot::pipeline {
 
 /// The motion the user wishes for. Read and validated now; the motion stage consumes it.
 struct MotionWish {
-  std::string gait = "walk";      ///< walk | trot | stand | lift_single | lift_double | ankle_fold
-  double speed_m_s = 0.05;        ///< forward speed, [0, 2]
-  double cycle_s = 2.5;           ///< gait cycle duration, (0, 60]
-  int cycles = 1;                 ///< cycles to plan, [1, 100]
-  double step_height_m = 0.03;    ///< swing foot clearance, [0, 0.5]
-  double timestep_s = 0.005;      ///< frame time step, [1e-4, 0.1]
-  double duration_s = 2.0;        ///< for non-periodic motions (stand, lifts, ankle_fold)
+  std::string gait = "walk";    ///< walk | trot | stand | lift_single | lift_double | ankle_fold
+  double speed_m_s = 0.05;      ///< forward speed, [0, 2]
+  double cycle_s = 2.5;         ///< gait cycle duration, (0, 60]
+  int cycles = 1;               ///< cycles to plan, [1, 100]
+  double step_height_m = 0.03;  ///< swing foot clearance, [0, 0.5]
+  double timestep_s = 0.005;    ///< frame time step, [1e-4, 0.1]
+  double duration_s = 2.0;      ///< for non-periodic motions (stand, lifts, ankle_fold)
 };
 
 /// What to write into the run directory.
@@ -24,32 +24,32 @@ struct OutputWish {
   bool renders = true;
   bool video = true;
   bool report = true;
-  int width_px = 1280;    ///< [64, 7680]
-  int height_px = 720;    ///< [64, 4320]
-  double video_s = 6.0;   ///< turntable length until motion exists, [1, 600]
-  int fps = 30;           ///< [1, 120]
-  int msaa_samples = 4;   ///< [0, 16]
+  int width_px = 1280;   ///< [64, 7680]
+  int height_px = 720;   ///< [64, 4320]
+  double video_s = 6.0;  ///< turntable length until motion exists, [1, 600]
+  int fps = 30;          ///< [1, 120]
+  int msaa_samples = 4;  ///< [0, 16]
 };
 
 /// What `skinbot simulate` runs: the coupled skeleton + skin with ground contact.
 struct SimulationWish {
-  double duration_s = 2.0;         ///< (0, 600]
-  std::string drive = "servo";     ///< servo | torque | imposed
+  double duration_s = 2.0;      ///< (0, 600]
+  std::string drive = "servo";  ///< servo | torque | imposed
   /// "rest": hold the rest pose; otherwise a CSV file (relative to the scenario) with a header
   /// "time_s,<joint names...>" giving servo targets / imposed angles (rad) or torques (N·m),
   /// linearly interpolated in time.
   std::string targets = "rest";
   std::filesystem::path targets_file;  ///< resolved when targets is a file
-  int skin_vertices = 3000;        ///< [200, 200000]
+  int skin_vertices = 3000;            ///< [200, 200000]
   std::optional<double> youngs_modulus_pa;
   bool gravity = true;
   bool contact = true;
-  double friction_mu = 0.8;        ///< [0, 5]
-  double kp_nm_per_rad = 20.0;     ///< servo gains
+  double friction_mu = 0.8;     ///< [0, 5]
+  double kp_nm_per_rad = 20.0;  ///< servo gains
   double kd_nms_per_rad = 0.3;
-  double skin_damping_per_s = 2.0; ///< Rayleigh mass damping of the skin (1/s)
-  int newton_iterations = 8;       ///< per step and contact round, [1, 100]
-  VecX initial_velocity;           ///< optional nv generalized velocity at t = 0
+  double skin_damping_per_s = 2.0;  ///< Rayleigh mass damping of the skin (1/s)
+  int newton_iterations = 8;        ///< per step and contact round, [1, 100]
+  VecX initial_velocity;            ///< optional nv generalized velocity at t = 0
 };
 
 struct Scenario {

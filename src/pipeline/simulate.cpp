@@ -60,7 +60,8 @@ TargetTable readTargets(const fs::path& file, const design::RobotSpec& robot) {
     std::string c;
     while (std::getline(ss, c, ',')) cols.push_back(c);
   }
-  if (cols.empty() || cols[0] != "time_s") throwBadInput(file.string() + ": line 1 must start with 'time_s'");
+  if (cols.empty() || cols[0] != "time_s")
+    throwBadInput(file.string() + ": line 1 must start with 'time_s'");
   std::vector<int> joint_of_col(cols.size(), -1);
   int j = 0;
   std::map<std::string, int> joint_index;
@@ -68,7 +69,9 @@ TargetTable readTargets(const fs::path& file, const design::RobotSpec& robot) {
     if (l.parent >= 0) joint_index[l.joint_name] = j++;
   for (size_t c = 1; c < cols.size(); ++c) {
     auto it = joint_index.find(cols[c]);
-    if (it == joint_index.end()) throwBadInput(file.string() + ": column '" + cols[c] + "' is not a joint of robot '" + robot.name + "'");
+    if (it == joint_index.end())
+      throwBadInput(file.string() + ": column '" + cols[c] + "' is not a joint of robot '" +
+                    robot.name + "'");
     joint_of_col[c] = it->second;
   }
   TargetTable tt;
@@ -81,14 +84,21 @@ TargetTable readTargets(const fs::path& file, const design::RobotSpec& robot) {
     VecX v = VecX::Zero(j);
     double time = 0;
     for (size_t c = 0; c < cols.size(); ++c) {
-      if (!std::getline(ss, cell, ',')) throwBadInput(file.string() + " line " + std::to_string(row) + ": expected " + std::to_string(cols.size()) + " values");
+      if (!std::getline(ss, cell, ','))
+        throwBadInput(file.string() + " line " + std::to_string(row) + ": expected " +
+                      std::to_string(cols.size()) + " values");
       char* end = nullptr;
       const double x = std::strtod(cell.c_str(), &end);
-      if (end == cell.c_str() || !std::isfinite(x)) throwBadInput(file.string() + " line " + std::to_string(row) + ", column '" + cols[c] + "': not a number");
-      if (c == 0) time = x;
-      else v[joint_of_col[c]] = x;
+      if (end == cell.c_str() || !std::isfinite(x))
+        throwBadInput(file.string() + " line " + std::to_string(row) + ", column '" + cols[c] +
+                      "': not a number");
+      if (c == 0)
+        time = x;
+      else
+        v[joint_of_col[c]] = x;
     }
-    if (!tt.t.empty() && time <= tt.t.back()) throwBadInput(file.string() + " line " + std::to_string(row) + ": time_s must increase");
+    if (!tt.t.empty() && time <= tt.t.back())
+      throwBadInput(file.string() + " line " + std::to_string(row) + ": time_s must increase");
     tt.t.push_back(time);
     tt.values.push_back(v);
   }
@@ -98,11 +108,15 @@ TargetTable readTargets(const fs::path& file, const design::RobotSpec& robot) {
 
 /// Convex hull (counter-clockwise) of 2D points, monotone chain.
 std::vector<Vec2> convexHull(std::vector<Vec2> p) {
-  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
   if (p.size() < 3) return p;
   std::vector<Vec2> h(2 * p.size());
   size_t k = 0;
-  auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) { return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x(); };
+  auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
   for (size_t i = 0; i < p.size(); ++i) {
     while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
     h[k++] = p[i];
@@ -141,7 +155,8 @@ int simulateCommand(const SimulateArgs& args) {
   const SimulationWish& w = sc.simulation;
   std::optional<TargetTable> table;
   if (w.targets != "rest") table = readTargets(w.targets_file, robot);
-  const fs::path out = args.out_dir.empty() ? fs::path("runs") / (sc.name + "_sim") : fs::path(args.out_dir);
+  const fs::path out =
+      args.out_dir.empty() ? fs::path("runs") / (sc.name + "_sim") : fs::path(args.out_dir);
 
   SkinnedRobotOptions so;
   so.skin_vertices = w.skin_vertices;
@@ -161,7 +176,8 @@ int simulateCommand(const SimulateArgs& args) {
   cp::CoupledData data(model, sr.q0);
   if (w.initial_velocity.size()) {
     if (w.initial_velocity.size() != model.skeleton.nv())
-      throwBadInput(sc.file.string() + ": simulation.initial_velocity has " + std::to_string(w.initial_velocity.size()) +
+      throwBadInput(sc.file.string() + ": simulation.initial_velocity has " +
+                    std::to_string(w.initial_velocity.size()) +
                     " entries, expected nv = " + std::to_string(model.skeleton.nv()));
     data.v = w.initial_velocity;
   }
@@ -170,14 +186,16 @@ int simulateCommand(const SimulateArgs& args) {
   fs::create_directories(out, ec);
   if (ec) throwIo("cannot create run directory '" + out.string() + "': " + ec.message());
   log::setFileSink((out / "log.txt").string());
-  log::info("simulate '" + sc.name + "': robot '" + robot.name + "', " + std::to_string(w.duration_s) + " s at dt = " +
-            std::to_string(model.timestep_s) + " s, drive " + w.drive);
+  log::info("simulate '" + sc.name + "': robot '" + robot.name + "', " +
+            std::to_string(w.duration_s) + " s at dt = " + std::to_string(model.timestep_s) +
+            " s, drive " + w.drive);
 
   const int nj = model.skeleton.numJoints();
   const int steps = static_cast<int>(std::lround(w.duration_s / model.timestep_s));
-  const int every = std::max(1, static_cast<int>(std::lround(1.0 / (sc.output.fps * model.timestep_s))));
+  const int every =
+      std::max(1, static_cast<int>(std::lround(1.0 / (sc.output.fps * model.timestep_s))));
   cp::Actuation act;
-  const cp::JointDrive drive = w.drive == "servo" ? cp::JointDrive::kServo
+  const cp::JointDrive drive = w.drive == "servo"     ? cp::JointDrive::kServo
                                : w.drive == "imposed" ? cp::JointDrive::kImposed
                                                       : cp::JointDrive::kTorque;
   act.drive.assign(static_cast<size_t>(nj), drive);
@@ -196,7 +214,8 @@ int simulateCommand(const SimulateArgs& args) {
     if (l.parent >= 0) csv << "," << l.joint_name << "_rad";
   for (const auto& l : robot.links)
     if (l.parent >= 0) csv << "," << l.joint_name << "_torque_nm";
-  csv << ",contact_normal_force_n,stick_contacts,slide_contacts,cop_x_m,cop_y_m,com_x_m,com_y_m,com_z_m,"
+  csv << ",contact_normal_force_n,stick_contacts,slide_contacts,cop_x_m,cop_y_m,com_x_m,com_y_m,"
+         "com_z_m,"
          "glue_violation_m,penetration_m,energy_j,newton_iterations,contact_rounds,step_time_s\n";
 
   std::vector<FrameSnapshot> frames;
@@ -213,14 +232,18 @@ int simulateCommand(const SimulateArgs& args) {
     ScopedStage st(times, "simulation");
     for (int s = 0; s < steps; ++s) {
       const double t_next = (s + 1) * model.timestep_s;
-      if (drive == cp::JointDrive::kTorque) act.torque_nm = table ? table->at(t_next) : VecX::Zero(nj);
-      else act.target_rad = table ? table->at(t_next) : rest_angles;
+      if (drive == cp::JointDrive::kTorque)
+        act.torque_nm = table ? table->at(t_next) : VecX::Zero(nj);
+      else
+        act.target_rad = table ? table->at(t_next) : rest_angles;
       cp::CoupledStepReport rep;
       try {
         rep = cp::coupledStep(model, data, act, newton);
       } catch (const Error& e) {
-        failure = "step " + std::to_string(s) + " (t = " + std::to_string(t_next) + " s): " + e.what();
-        log::error("simulation stopped: " + failure + "; keeping the " + std::to_string(s) + " steps done");
+        failure =
+            "step " + std::to_string(s) + " (t = " + std::to_string(t_next) + " s): " + e.what();
+        log::error("simulation stopped: " + failure + "; keeping the " + std::to_string(s) +
+                   " steps done");
         break;
       }
       step_times.push_back(rep.total_s);
@@ -231,7 +254,8 @@ int simulateCommand(const SimulateArgs& args) {
       // COM (skeleton + skin) and COP.
       const Vec3 com_sk = mb::centerOfMass(model.skeleton, mbd, data.q);
       Vec3 skin_mc = Vec3::Zero();
-      for (int v = 0; v < model.skin.numVertices(); ++v) skin_mc += model.skin.vertex_mass_kg[v] * data.fem.x.segment<3>(3 * v);
+      for (int v = 0; v < model.skin.numVertices(); ++v)
+        skin_mc += model.skin.vertex_mass_kg[v] * data.fem.x.segment<3>(3 * v);
       const double mtot = model.skeleton.totalMass() + model.skin.total_mass_kg;
       const Vec3 com = (com_sk * model.skeleton.totalMass() + skin_mc) / mtot;
       double fz = 0;
@@ -254,12 +278,15 @@ int simulateCommand(const SimulateArgs& args) {
         torque_series[static_cast<size_t>(j)].push_back(data.tau[6 + j]);
         tau_max = std::max(tau_max, std::abs(data.tau[6 + j]));
       }
-      csv << "," << rep.contact_normal_force_n << "," << rep.stick_contacts << "," << rep.slide_contacts << ",";
-      if (has_cop) csv << cop.x() << "," << cop.y();
-      else csv << ",";
-      csv << "," << com.x() << "," << com.y() << "," << com.z() << "," << rep.glue_violation_max_m << ","
-          << rep.penetration_max_m << "," << rep.energy_j << "," << rep.newton_iterations << "," << rep.contact_rounds
-          << "," << rep.total_s << "\n";
+      csv << "," << rep.contact_normal_force_n << "," << rep.stick_contacts << ","
+          << rep.slide_contacts << ",";
+      if (has_cop)
+        csv << cop.x() << "," << cop.y();
+      else
+        csv << ",";
+      csv << "," << com.x() << "," << com.y() << "," << com.z() << "," << rep.glue_violation_max_m
+          << "," << rep.penetration_max_m << "," << rep.energy_j << "," << rep.newton_iterations
+          << "," << rep.contact_rounds << "," << rep.total_s << "\n";
       t_series.push_back(t_next);
       energy.push_back(rep.energy_j);
       fn_series.push_back(rep.contact_normal_force_n);
@@ -274,24 +301,29 @@ int simulateCommand(const SimulateArgs& args) {
         mb::forwardKinematics(model.skeleton, mbd, data.q);
         for (size_t i = 0; i < robot.links.size(); ++i) {
           const auto& l = robot.links[i];
-          auto world = [&](const Vec3& p_rest) { return Vec3(mbd.p_WL[i] + mbd.R_WL[i] * (p_rest - l.p_WJ)); };
+          auto world = [&](const Vec3& p_rest) {
+            return Vec3(mbd.p_WL[i] + mbd.R_WL[i] * (p_rest - l.p_WJ));
+          };
           f.links.push_back({world(l.startW()), world(l.endW())});
           if (l.motor) f.joints.push_back(mbd.p_WL[i]);
         }
         for (size_t k = 0; k < data.candidates.size(); ++k)
           if (data.contact_mode[k] != cp::ContactMode::kFree)
-            f.forces.push_back({data.fem.x.segment<3>(3 * data.candidates[k]), data.contact_force[k]});
+            f.forces.push_back(
+                {data.fem.x.segment<3>(3 * data.candidates[k]), data.contact_force[k]});
         f.support = convexHull(contact_pts);
         if (has_cop) f.cop = Vec3(cop.x(), cop.y(), 0.0);
         frames.push_back(std::move(f));
         for (int v = 0; v < model.skin.numVertices(); ++v)
-          for (int c = 0; c < 3; ++c) positions_bin.push_back(static_cast<float>(data.fem.x[3 * v + c]));
+          for (int c = 0; c < 3; ++c)
+            positions_bin.push_back(static_cast<float>(data.fem.x[3 * v + c]));
         ++bin_frames;
       }
       if (s % 50 == 0)
-        log::info("t = " + std::to_string(t_next) + " s: step " + std::to_string(rep.total_s) + " s, " +
-                  std::to_string(rep.newton_iterations) + " Newton iterations, contact " +
-                  std::to_string(rep.stick_contacts) + " stick / " + std::to_string(rep.slide_contacts) + " slide");
+        log::info("t = " + std::to_string(t_next) + " s: step " + std::to_string(rep.total_s) +
+                  " s, " + std::to_string(rep.newton_iterations) + " Newton iterations, contact " +
+                  std::to_string(rep.stick_contacts) + " stick / " +
+                  std::to_string(rep.slide_contacts) + " slide");
     }
   }
   const int done = static_cast<int>(step_times.size());
@@ -301,7 +333,8 @@ int simulateCommand(const SimulateArgs& args) {
     std::string bin = "SKBPOS01";
     const int32_t header[2] = {model.skin.numVertices(), bin_frames};
     bin.append(reinterpret_cast<const char*>(header), sizeof header);
-    bin.append(reinterpret_cast<const char*>(positions_bin.data()), positions_bin.size() * sizeof(float));
+    bin.append(reinterpret_cast<const char*>(positions_bin.data()),
+               positions_bin.size() * sizeof(float));
     io::writeFileAtomic(out / "skin_positions.bin", bin);
   }
 
@@ -313,7 +346,8 @@ int simulateCommand(const SimulateArgs& args) {
     for (const auto& f : frames)
       for (int v = 0; v < f.stress.size(); ++v) all.push_back(f.stress[v]);
     if (!all.empty()) {
-      const size_t k = std::min(all.size() - 1, static_cast<size_t>(0.99 * static_cast<double>(all.size())));
+      const size_t k =
+          std::min(all.size() - 1, static_cast<size_t>(0.99 * static_cast<double>(all.size())));
       std::nth_element(all.begin(), all.begin() + static_cast<long>(k), all.end());
       stress_hi = std::max(all[k], 1.0);
     }
@@ -369,7 +403,8 @@ int simulateCommand(const SimulateArgs& args) {
       if (f.support.size() >= 3) {
         report::render::FilledPolygon poly;
         poly.points_W.resize(static_cast<int>(f.support.size()), 3);
-        for (size_t i = 0; i < f.support.size(); ++i) poly.points_W.row(static_cast<int>(i)) << f.support[i].x(), f.support[i].y(), 0.0;
+        for (size_t i = 0; i < f.support.size(); ++i)
+          poly.points_W.row(static_cast<int>(i)) << f.support[i].x(), f.support[i].y(), 0.0;
         poly.outline_radius_m = 0.002;
         scene.polygons.push_back(poly);
       }
@@ -381,12 +416,15 @@ int simulateCommand(const SimulateArgs& args) {
         scene.points.push_back(s);
       }
       scene.color_bar.enabled = true;
-      const Vec3 lo = f.outer.colwise().minCoeff().transpose(), hi = f.outer.colwise().maxCoeff().transpose();
+      const Vec3 lo = f.outer.colwise().minCoeff().transpose(),
+                 hi = f.outer.colwise().maxCoeff().transpose();
       scene.ground.center_m = Vec2(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()));
       scene.ground.half_size_m = std::max(1.5 * (hi - lo).maxCoeff(), 0.5);
       scene.ground.spacing_m = 0.05;
-      if (!cam) cam = report::render::cameraPreset(report::render::CameraPreset::kPerspective, report::render::sceneBounds(scene),
-                                                  static_cast<double>(ro.width) / ro.height);
+      if (!cam)
+        cam = report::render::cameraPreset(report::render::CameraPreset::kPerspective,
+                                           report::render::sceneBounds(scene),
+                                           static_cast<double>(ro.width) / ro.height);
       writer.addFrame(renderer.render(scene, *cam));
     }
     writer.close();
@@ -420,9 +458,12 @@ int simulateCommand(const SimulateArgs& args) {
   summary["skin_stress_p99_pa"] = stress_hi;
   summary["root_drift_m"] = (data.q.head<3>() - sr.q0.head<3>()).norm();
   if (!w.gravity && !w.contact)
-    summary["momentum_drift_rel"] = p0.norm() > 1e-12 ? (p1 - p0).norm() / p0.norm() : (p1 - p0).norm();
+    summary["momentum_drift_rel"] =
+        p0.norm() > 1e-12 ? (p1 - p0).norm() / p0.norm() : (p1 - p0).norm();
   summary["failure"] = failure.empty() ? json(nullptr) : json(failure);
-  summary["outputs"] = {{"frames_csv", "frames.csv"}, {"skin_positions", "skin_positions.bin"}, {"video", "video/simulation.mp4"},
+  summary["outputs"] = {{"frames_csv", "frames.csv"},
+                        {"skin_positions", "skin_positions.bin"},
+                        {"video", "video/simulation.mp4"},
                         {"report", "report.pdf"}};
 
   // ---- report ----
@@ -458,7 +499,8 @@ int simulateCommand(const SimulateArgs& args) {
     pt.y_label = "torque (N·m)";
     int j = 0;
     for (const auto& l : robot.links)
-      if (l.parent >= 0) pt.series.push_back(series(l.joint_name, torque_series[static_cast<size_t>(j++)]));
+      if (l.parent >= 0)
+        pt.series.push_back(series(l.joint_name, torque_series[static_cast<size_t>(j++)]));
     pt.legend = false;
     report::HLine up, lo;
     up.y = robot.motor.torque_limit_nm;
@@ -486,14 +528,21 @@ int simulateCommand(const SimulateArgs& args) {
     data_json["description"] = sc.description;
     data_json["duration_s"] = done * model.timestep_s;
     data_json["stress_range"] = "0 to " + std::to_string(static_cast<long long>(stress_hi)) + " Pa";
-    data_json["plots"] = json::array({{{"name", "torques"}, {"caption", "Joint torques with the ±" + std::to_string(robot.motor.torque_limit_nm).substr(0, 4) + " N·m motor limits."}},
-                                      {{"name", "contact"}, {"caption", "Total ground normal force against the robot's weight."}},
-                                      {{"name", "energy"}, {"caption", "Total mechanical energy (backward Euler on the skin dissipates)."}},
-                                      {{"name", "constraints"}, {"caption", "Glue constraint violation and ground penetration per step."}}});
+    data_json["plots"] = json::array(
+        {{{"name", "torques"},
+          {"caption", "Joint torques with the ±" +
+                          std::to_string(robot.motor.torque_limit_nm).substr(0, 4) +
+                          " N·m motor limits."}},
+         {{"name", "contact"},
+          {"caption", "Total ground normal force against the robot's weight."}},
+         {{"name", "energy"},
+          {"caption", "Total mechanical energy (backward Euler on the skin dissipates)."}},
+         {{"name", "constraints"},
+          {"caption", "Glue constraint violation and ground penetration per step."}}});
     report::PdfOptions po;
     po.title = robot.title + " — simulation report";
-    report::writeReportPdf(design::dataDir() / "report_templates" / "simulation_report.mustache", data_json, plots, out,
-                           out / "report.pdf", po);
+    report::writeReportPdf(design::dataDir() / "report_templates" / "simulation_report.mustache",
+                           data_json, plots, out, out / "report.pdf", po);
   }
   json timings = json::object();
   for (const auto& [k, v] : times.all()) timings[k] = std::round(v * 1000.0) / 1000.0;
@@ -501,7 +550,8 @@ int simulateCommand(const SimulateArgs& args) {
   io::writeFileAtomic(out / "summary.json", summary.dump(2) + "\n");
   log::setFileSink("");
   std::printf("%s\n", fs::absolute(out).lexically_normal().string().c_str());
-  if (!failure.empty()) throwNumerical("simulation failed at " + failure + " (the run directory keeps the steps done)");
+  if (!failure.empty())
+    throwNumerical("simulation failed at " + failure + " (the run directory keeps the steps done)");
   return 0;
 }
 

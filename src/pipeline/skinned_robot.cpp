@@ -13,9 +13,12 @@ namespace skinbot::pipeline {
 namespace cp = physics::coupling;
 
 SkinnedRobot buildSkinnedRobot(const design::RobotSpec& robot, const SkinnedRobotOptions& opt) {
-  if (opt.skin_vertices < 200) throwBadInput("simulation.skin_vertices must be >= 200, got " + std::to_string(opt.skin_vertices));
+  if (opt.skin_vertices < 200)
+    throwBadInput("simulation.skin_vertices must be >= 200, got " +
+                  std::to_string(opt.skin_vertices));
   if (!robot.body.shape)
-    throwBadInput("robot '" + robot.name + "' has no implicit body shape: the skin shell is meshed from "
+    throwBadInput("robot '" + robot.name +
+                  "' has no implicit body shape: the skin shell is meshed from "
                   "[body] shape (a mesh-only robot needs the design stage's skin)");
   const double t0 = nowSeconds();
   SkinnedRobot out;
@@ -49,7 +52,8 @@ SkinnedRobot buildSkinnedRobot(const design::RobotSpec& robot, const SkinnedRobo
     mats.push_back(m);
   }
   std::vector<int> mat_of_tet(static_cast<size_t>(out.shell.tets.numTets()));
-  for (int t = 0; t < out.shell.tets.numTets(); ++t) mat_of_tet[static_cast<size_t>(t)] = out.shell.tet_region[t];
+  for (int t = 0; t < out.shell.tets.numTets(); ++t)
+    mat_of_tet[static_cast<size_t>(t)] = out.shell.tet_region[t];
   physics::fem::FemModelOptions fo;
   fo.gravity_W = opt.gravity ? Vec3(0, 0, -9.81) : Vec3::Zero();
   fo.rayleigh_alpha_per_s = opt.rayleigh_alpha_per_s;
@@ -74,8 +78,8 @@ SkinnedRobot buildSkinnedRobot(const design::RobotSpec& robot, const SkinnedRobo
   out.build_s = nowSeconds() - t0;
   log::info("skin for simulation: " + std::to_string(out.shell.tets.numVertices()) + " vertices, " +
             std::to_string(out.shell.tets.numTets()) + " tets, " + std::to_string(m.glue.size()) +
-            " glue vertices, " + std::to_string(m.contact.candidates.size()) + " contact candidates (" +
-            std::to_string(out.build_s) + " s)");
+            " glue vertices, " + std::to_string(m.contact.candidates.size()) +
+            " contact candidates (" + std::to_string(out.build_s) + " s)");
   return out;
 }
 

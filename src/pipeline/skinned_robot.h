@@ -14,8 +14,8 @@
 namespace skinbot::pipeline {
 
 struct SkinnedRobotOptions {
-  int skin_vertices = 3000;          ///< total skin vertices (one layer: twice the surface), >= 200
-  double rayleigh_alpha_per_s = 2.0; ///< skin mass damping (1/s)
+  int skin_vertices = 3000;  ///< total skin vertices (one layer: twice the surface), >= 200
+  double rayleigh_alpha_per_s = 2.0;  ///< skin mass damping (1/s)
   double friction_mu = 0.8;
   std::optional<double> youngs_modulus_pa;  ///< overrides the robot's skin E
   bool gravity = true;

@@ -1,10 +1,9 @@
 #include "report/image.h"
 
+#include <cstring>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-
-#include <cstring>
 
 #include "core/error.h"
 #include "io/atomic_file.h"
@@ -19,7 +18,8 @@ void writePng(const std::filesystem::path& path, const Image& image) {
   std::vector<uchar> bytes;
   if (!cv::imencode(".png", bgr, bytes, {cv::IMWRITE_PNG_COMPRESSION, 6}))
     throwIo("cannot encode PNG for '" + path.string() + "'");
-  io::writeFileAtomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  io::writeFileAtomic(path,
+                      std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 Image readImage(const std::filesystem::path& path) {

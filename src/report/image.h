@@ -17,7 +17,9 @@ struct Image {
   Image(int w, int h, std::uint8_t fill = 255)
       : width(w), height(h), rgb(static_cast<size_t>(w) * h * 3, fill) {}
   [[nodiscard]] bool empty() const { return width == 0 || height == 0; }
-  [[nodiscard]] std::uint8_t* at(int x, int y) { return &rgb[3 * (static_cast<size_t>(y) * width + x)]; }
+  [[nodiscard]] std::uint8_t* at(int x, int y) {
+    return &rgb[3 * (static_cast<size_t>(y) * width + x)];
+  }
   [[nodiscard]] const std::uint8_t* at(int x, int y) const {
     return &rgb[3 * (static_cast<size_t>(y) * width + x)];
   }

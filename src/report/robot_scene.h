@@ -8,7 +8,7 @@
 namespace skinbot::report {
 
 struct RobotSceneOptions {
-  double skin_opacity = 0.38;          ///< [0, 1]; 1 hides the skeleton
+  double skin_opacity = 0.38;  ///< [0, 1]; 1 hides the skeleton
   Vec3 skin_color = Vec3(0.86, 0.70, 0.58);
   Vec3 link_color = Vec3(0.34, 0.40, 0.50);
   Vec3 motor_color = Vec3(0.93, 0.58, 0.24);

@@ -77,7 +77,8 @@ void BM_CoupledStep_leg_skinbot(benchmark::State& state) { runLeg(state, 24, 3, 
 void BM_CoupledStep_beetleSize_skinbot(benchmark::State& state) { runLeg(state, 56, 5, 40); }
 
 void BM_CoupledStep_beetle_skinbot(benchmark::State& state) {
-  const design::RobotSpec robot = design::loadRobot(design::dataDir() / "robots" / "beetle" / "robot.toml");
+  const design::RobotSpec robot =
+      design::loadRobot(design::dataDir() / "robots" / "beetle" / "robot.toml");
   pipeline::SkinnedRobotOptions o;
   o.skin_vertices = static_cast<int>(state.range(0));
   const pipeline::SkinnedRobot sr = pipeline::buildSkinnedRobot(robot, o);
@@ -94,7 +95,8 @@ void BM_CoupledStep_beetle_skinbot(benchmark::State& state) {
 /// The condensed frame of the standing beetle (contact forces on the sole vertices as
 /// variables) against one numeric factorization of the same skin matrix.
 void BM_Condensation_beetle_skinbot(benchmark::State& state) {
-  const design::RobotSpec robot = design::loadRobot(design::dataDir() / "robots" / "beetle" / "robot.toml");
+  const design::RobotSpec robot =
+      design::loadRobot(design::dataDir() / "robots" / "beetle" / "robot.toml");
   pipeline::SkinnedRobotOptions o;
   o.skin_vertices = static_cast<int>(state.range(0));
   const pipeline::SkinnedRobot sr = pipeline::buildSkinnedRobot(robot, o);
@@ -121,8 +123,14 @@ BENCHMARK(BM_Condensation_beetle_skinbot)->Arg(3000)->Unit(benchmark::kMilliseco
 BENCHMARK(BM_Condensation_beetle_skinbot)->Arg(14152)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_CoupledStep_leg_skinbot)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(20);
 BENCHMARK(BM_CoupledStep_leg_skinbot)->Arg(90000000)->Unit(benchmark::kMillisecond)->Iterations(20);
-BENCHMARK(BM_CoupledStep_beetleSize_skinbot)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(5);
-BENCHMARK(BM_CoupledStep_beetleSize_skinbot)->Arg(90000000)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_CoupledStep_beetleSize_skinbot)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
+BENCHMARK(BM_CoupledStep_beetleSize_skinbot)
+    ->Arg(90000000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
 BENCHMARK(BM_CoupledStep_beetle_skinbot)->Arg(3000)->Unit(benchmark::kMillisecond)->Iterations(10);
 BENCHMARK(BM_CoupledStep_beetle_skinbot)->Arg(14152)->Unit(benchmark::kMillisecond)->Iterations(5);
 

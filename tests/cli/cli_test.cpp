@@ -48,8 +48,10 @@ void write(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
 /// A small beetle scenario (low resolution, 2 s video) so the test stays quick.
 std::string smallScenario(const std::string& robot, const std::string& extra_output = "") {
   return "[scenario]\nname = \"small\"\nrobot = \"" + robot +
-         "\"\n[motion]\ngait = \"walk\"\nspeed_m_s = 0.05\n[output]\nwidth_px = 320\nheight_px = 180\n"
-         "video_s = 2.0\nfps = 15\n" + extra_output;
+         "\"\n[motion]\ngait = \"walk\"\nspeed_m_s = 0.05\n[output]\nwidth_px = 320\nheight_px = "
+         "180\n"
+         "video_s = 2.0\nfps = 15\n" +
+         extra_output;
 }
 
 }  // namespace
@@ -69,12 +71,13 @@ TEST(Cli, RunWritesACompleteRunDirectory) {
   const fs::path out = d / "out";
   const Result r = run("run " + (d / "s.toml").string() + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* f : {"summary.json", "report.pdf", "renders/front.png", "renders/side.png", "renders/top.png",
-                        "renders/perspective.png", "video/turntable.mp4", "robot/beetle.urdf", "robot/body.stl",
-                        "log.txt", "scenario.toml"})
+  for (const char* f : {"summary.json", "report.pdf", "renders/front.png", "renders/side.png",
+                        "renders/top.png", "renders/perspective.png", "video/turntable.mp4",
+                        "robot/beetle.urdf", "robot/body.stl", "log.txt", "scenario.toml"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   for (const auto& e : fs::recursive_directory_iterator(out))
-    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << "left a temporary " << e.path();
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos)
+        << "left a temporary " << e.path();
 
   std::ifstream in(out / "summary.json");
   const nlohmann::json s = nlohmann::json::parse(in);
@@ -99,12 +102,14 @@ TEST(Cli, RunWritesACompleteRunDirectory) {
   EXPECT_NE(text.find("beetle"), std::string::npos);
   EXPECT_NE(text.find("3.9"), std::string::npos) << "weight in the summary table";
   EXPECT_NE(text.find("12"), std::string::npos) << "motor joints in the summary table";
-  EXPECT_NE(text.find(std::to_string(s["skin_vertices"].get<int>())), std::string::npos) << "skin vertices in the table";
+  EXPECT_NE(text.find(std::to_string(s["skin_vertices"].get<int>())), std::string::npos)
+      << "skin vertices in the table";
 
   // Video: H.264, the requested size and frame count.
-  const std::string probe = shell("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
-                                  "stream=codec_name,width,height,nb_read_frames,pix_fmt -of default=nw=1 " +
-                                  (out / "video/turntable.mp4").string());
+  const std::string probe = shell(
+      "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+      "stream=codec_name,width,height,nb_read_frames,pix_fmt -of default=nw=1 " +
+      (out / "video/turntable.mp4").string());
   EXPECT_NE(probe.find("codec_name=h264"), std::string::npos) << probe;
   EXPECT_NE(probe.find("width=320"), std::string::npos) << probe;
   EXPECT_NE(probe.find("nb_read_frames=30"), std::string::npos) << probe;
@@ -161,7 +166,8 @@ TEST(Cli, UnknownKeyAndMissingMeshExitTwoAndWriteNothing) {
 
 TEST(Cli, CheckMeshAndShapeCommands) {
   const fs::path d = freshDir("mesh");
-  Result r = run("check-mesh " + (fs::path(SKINBOT_SOURCE_DIR) / "robots/beetle/body.obj").string());
+  Result r =
+      run("check-mesh " + (fs::path(SKINBOT_SOURCE_DIR) / "robots/beetle/body.obj").string());
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("watertight"), std::string::npos);
   write(d / "open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
@@ -180,7 +186,10 @@ TEST(Cli, ImgdiffExitCodes) {
   const std::string png = (d / "a/renders/front.png").string();
   EXPECT_EQ(run("imgdiff " + png + " " + png).code, 0);
   EXPECT_EQ(run("imgdiff " + png + " " + (d / "missing.png").string()).code, 2);
-  EXPECT_EQ(run("imgdiff " + png + " " + (d / "a/renders/top.png").string() + " --out " + (d / "diff").string()).code, 1);
+  EXPECT_EQ(run("imgdiff " + png + " " + (d / "a/renders/top.png").string() + " --out " +
+                (d / "diff").string())
+                .code,
+            1);
   EXPECT_TRUE(fs::exists(d / "diff/diff.png"));
   EXPECT_TRUE(fs::exists(d / "diff/index.html"));
   EXPECT_EQ(run("imgdiff " + png + " " + png + " --tolerance bogus").code, 2);
@@ -202,17 +211,20 @@ TEST(Cli, UrdfCommandWritesTheSkeleton) {
 TEST(Cli, SimulateWritesFramesVideoAndSummary) {
   const fs::path d = freshDir("simulate");
   write(d / "s.toml",
-        "[scenario]\nname = \"stand\"\nrobot = \"beetle\"\n[motion]\ngait = \"stand\"\ntimestep_s = 0.005\n"
+        "[scenario]\nname = \"stand\"\nrobot = \"beetle\"\n[motion]\ngait = \"stand\"\ntimestep_s "
+        "= 0.005\n"
         "[simulation]\nduration_s = 0.05\ndrive = \"servo\"\nskin_vertices = 1200\n"
         "[output]\nwidth_px = 320\nheight_px = 180\nfps = 50\n");
   const Result r = run("simulate " + (d / "s.toml").string() + " --out " + (d / "out").string());
   ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* f : {"summary.json", "frames.csv", "skin_positions.bin", "video/simulation.mp4", "report.pdf"})
+  for (const char* f :
+       {"summary.json", "frames.csv", "skin_positions.bin", "video/simulation.mp4", "report.pdf"})
     EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
   std::ifstream in(d / "out/summary.json");
   const nlohmann::json s = nlohmann::json::parse(in);
   EXPECT_EQ(s["steps"], 10);
-  for (const char* k : {"step_time_ms_median", "glue_violation_max_m", "penetration_max_m", "energy_j"})
+  for (const char* k :
+       {"step_time_ms_median", "glue_violation_max_m", "penetration_max_m", "energy_j"})
     EXPECT_TRUE(s[k].is_number()) << k;
   EXPECT_LT(s["glue_violation_max_m"].get<double>(), 1e-6);
   EXPECT_LT(s["penetration_max_m"].get<double>(), 1e-3);
@@ -226,9 +238,10 @@ TEST(Cli, SimulateWithoutGravityOrContactReportsMomentumDrift) {
   const fs::path d = freshDir("simulate_free");
   write(d / "s.toml",
         "[scenario]\nname = \"free\"\nrobot = \"beetle\"\n[motion]\ntimestep_s = 0.005\n"
-        "[simulation]\nduration_s = 0.05\ndrive = \"torque\"\nskin_vertices = 1200\ngravity = false\ncontact = false\n"
+        "[simulation]\nduration_s = 0.05\ndrive = \"torque\"\nskin_vertices = 1200\ngravity = "
+        "false\ncontact = false\n"
         "skin_damping_per_s = 0.0\n"  // mass-proportional damping would damp the translation itself
-       
+
         "initial_velocity = [0.1, 0.0, 0.05, 0.0, 0.0, 0.3, 0,0,0,0,0,0,0,0,0,0,0,0]\n"
         "[output]\nvideo = false\nreport = false\n");
   const Result r = run("simulate " + (d / "s.toml").string() + " --out " + (d / "out").string());

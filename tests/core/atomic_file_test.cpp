@@ -27,10 +27,11 @@ TEST(AtomicFile, FailedWriterLeavesNothing) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path p = dir / "b.bin";
-  EXPECT_THROW(io::writeViaTempFile(p, [](const fs::path& tmp) {
-                 io::writeFileAtomic(tmp, "partial");
-                 throwIo("simulated failure");
-               }),
+  EXPECT_THROW(io::writeViaTempFile(p,
+                                    [](const fs::path& tmp) {
+                                      io::writeFileAtomic(tmp, "partial");
+                                      throwIo("simulated failure");
+                                    }),
                Error);
   EXPECT_FALSE(fs::exists(p));
   EXPECT_TRUE(fs::is_empty(dir));

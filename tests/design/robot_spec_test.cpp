@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <Eigen/Dense>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -81,14 +81,16 @@ TEST_P(BuiltinRobot, RegeneratingTheShapeReproducesTheCommittedMesh) {
   const design::RobotSpec r = builtin(GetParam().name);
   const design::BodyShape shape = design::loadBodyShape(*r.body.shape, r);
   const TriMesh m = mesh::meshImplicit(shape.shape, shape.meshing);
-  ASSERT_EQ(m.numVertices(), r.body_mesh.numVertices()) << "run `skinbot shape " << GetParam().name << "`";
+  ASSERT_EQ(m.numVertices(), r.body_mesh.numVertices())
+      << "run `skinbot shape " << GetParam().name << "`";
   ASSERT_EQ(m.numFaces(), r.body_mesh.numFaces());
   EXPECT_LT((m.V - r.body_mesh.V).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_EQ(m.F, r.body_mesh.F);
 }
 
 INSTANTIATE_TEST_SUITE_P(SeedPaper, BuiltinRobot,
-                         ::testing::Values(RobotCase{"beetle", 12, 3.9}, RobotCase{"monster", 16, 11.87},
+                         ::testing::Values(RobotCase{"beetle", 12, 3.9},
+                                           RobotCase{"monster", 16, 11.87},
                                            RobotCase{"lizard", 17, 10.8}),
                          [](const auto& info) { return std::string(info.param.name); });
 
@@ -137,8 +139,12 @@ TEST(RobotSpec, BadValuesNameTheKey) {
   // Wrong type.
   std::string bad = toml;
   bad.replace(bad.find("poisson_ratio = 0.46"), 20, "poisson_ratio = \"x\"");
-  bad.replace(bad.find("mesh = \"body.obj\""), 17, "mesh = \"" + (fs::path(SKINBOT_SOURCE_DIR) / "robots/beetle/body.obj").string() + "\"");
-  bad.replace(bad.find("shape = \"shape.toml\""), 20, "shape = \"" + (fs::path(SKINBOT_SOURCE_DIR) / "robots/beetle/shape.toml").string() + "\"");
+  bad.replace(
+      bad.find("mesh = \"body.obj\""), 17,
+      "mesh = \"" + (fs::path(SKINBOT_SOURCE_DIR) / "robots/beetle/body.obj").string() + "\"");
+  bad.replace(
+      bad.find("shape = \"shape.toml\""), 20,
+      "shape = \"" + (fs::path(SKINBOT_SOURCE_DIR) / "robots/beetle/shape.toml").string() + "\"");
   std::ofstream(dir / "robot.toml") << bad;
   try {
     design::loadRobot(dir / "robot.toml");

@@ -20,7 +20,8 @@ std::string errorOf(const std::function<void()>& f) {
 }  // namespace
 
 TEST(Config, ReadsTypedValuesWithDefaults) {
-  const io::ConfigDoc doc = io::parseToml("[a]\nx_m = 2\ny = 0.5\nname = \"n\"\nv = [1, 2, 3]\nflag = true\n", "t.toml");
+  const io::ConfigDoc doc =
+      io::parseToml("[a]\nx_m = 2\ny = 0.5\nname = \"n\"\nv = [1, 2, 3]\nflag = true\n", "t.toml");
   const io::ConfigSection a = io::ConfigSection(doc).section("a");
   EXPECT_DOUBLE_EQ(a.number("x_m", 0, 10), 2.0);
   EXPECT_DOUBLE_EQ(a.number("y", 0, 1), 0.5);
@@ -32,7 +33,8 @@ TEST(Config, ReadsTypedValuesWithDefaults) {
 }
 
 TEST(Config, ErrorsNameFileLineKeyAndExpectation) {
-  const io::ConfigDoc doc = io::parseToml("[motion]\nspeed_m_s = \"fast\"\nsteps = 3\n", "scenario.toml");
+  const io::ConfigDoc doc =
+      io::parseToml("[motion]\nspeed_m_s = \"fast\"\nsteps = 3\n", "scenario.toml");
   const io::ConfigSection m = io::ConfigSection(doc).section("motion");
   std::string e = errorOf([&] { m.number("speed_m_s", 0, 2); });
   EXPECT_NE(e.find("scenario.toml:2"), std::string::npos) << e;

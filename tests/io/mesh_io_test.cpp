@@ -23,8 +23,8 @@ TriMesh cube() {
   m.V.resize(8, 3);
   for (int i = 0; i < 8; ++i) m.V.row(i) << (i & 1), (i >> 1) & 1, (i >> 2) & 1;
   m.F.resize(12, 3);
-  m.F << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3,
-      5, 3, 7, 5;
+  m.F << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6,
+      1, 3, 5, 3, 7, 5;
   return m;
 }
 }  // namespace
@@ -46,16 +46,19 @@ TEST(MeshIo, ObjAndStlRoundTripWithScale) {
 }
 
 TEST(MeshIo, ReadsAsciiStlOffAndPly) {
-  write(tmp("t.stl"),
-        "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\n"
-        "endfacet\nendsolid t\n");
+  write(
+      tmp("t.stl"),
+      "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\n"
+      "endfacet\nendsolid t\n");
   EXPECT_EQ(io::readMesh(tmp("t.stl")).numFaces(), 1);
   write(tmp("t.off"), "OFF\n# comment\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
   const TriMesh off = io::readMesh(tmp("t.off"));
   EXPECT_EQ(off.numFaces(), 2) << "quad is fan-triangulated";
   write(tmp("t.ply"),
-        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-        "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty "
+        "float z\n"
+        "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 "
+        "0\n3 0 1 2\n");
   const TriMesh ply = io::readMesh(tmp("t.ply"));
   EXPECT_EQ(ply.numVertices(), 3);
   EXPECT_DOUBLE_EQ(ply.V(1, 0), 1.0);
@@ -97,7 +100,8 @@ TEST(MeshIo, ErrorsNameTheFileAndTheProblem) {
 }
 
 TEST(MeshIo, ReadsTheThirdPartyCowMesh) {
-  const fs::path cow = fs::path(SKINBOT_SOURCE_DIR) / ".." / "shared" / "data" / "meshes" / "cow.obj";
+  const fs::path cow =
+      fs::path(SKINBOT_SOURCE_DIR) / ".." / "shared" / "data" / "meshes" / "cow.obj";
   if (!fs::exists(cow)) GTEST_SKIP() << "shared/data not present beside the checkout";
   const TriMesh m = io::readMesh(cow, 0.045);
   EXPECT_EQ(m.numVertices(), 2903);

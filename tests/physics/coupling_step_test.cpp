@@ -87,8 +87,10 @@ Fixture legFixture(bool floating, bool gravity, bool contact, double E = 2e5, do
     const Vec3 p = skin.V.row(i);
     const double r = std::hypot(p.y(), p.z() - z0);
     if (r > 0.021) continue;
-    if (p.x() < 0.045) vl.push_back({i, 0});
-    else if (p.x() > 0.155) vl.push_back({i, 1});
+    if (p.x() < 0.045)
+      vl.push_back({i, 0});
+    else if (p.x() > 0.155)
+      vl.push_back({i, 1});
   }
   MatX3 rest = skin.V;
   if (!floating) rest.col(2).array() -= z0;  // fixed base sits at the origin
@@ -193,7 +195,9 @@ TEST(CoupledStep, EliminationMatchesTheKktSystemOfOneLinearizedStep) {
   multibody::difference(sk, q_start, d.q, w);
   const VecX dw = w - w0;
   const VecX dy_free_ours = d.fem.x - y0;
-  EXPECT_LT((dw - sol.head(nv)).norm(), 1e-8 * std::max(1.0, sol.head(nv).norm())) << dw.transpose() << "\n" << sol.head(nv).transpose();
+  EXPECT_LT((dw - sol.head(nv)).norm(), 1e-8 * std::max(1.0, sol.head(nv).norm()))
+      << dw.transpose() << "\n"
+      << sol.head(nv).transpose();
   // Free skin dofs agree (glue dofs follow the exact FK of q + w, a second-order difference).
   double err = 0, scale = 1e-12;
   std::vector<char> glued(nx, 0);
@@ -221,7 +225,8 @@ TEST(CoupledStep, HangingSkinIsCarriedByTheGlue) {
   act.target_rad = VecX::Zero(1);
   for (int s = 0; s < 200; ++s) cp::coupledStep(f.model, d, act);
   Vec3 total = Vec3::Zero();
-  for (int i = 0; i < static_cast<int>(f.model.glue.size()); ++i) total += d.glue_force.segment<3>(3 * i);
+  for (int i = 0; i < static_cast<int>(f.model.glue.size()); ++i)
+    total += d.glue_force.segment<3>(3 * i);
   const double weight = f.model.skin.total_mass_kg * 9.81;
   // Force on the skin from the glue balances gravity (+z), within the residual motion.
   EXPECT_NEAR(total.z(), weight, 0.03 * weight);
@@ -298,10 +303,13 @@ TEST(Condensation, AffineMapsPredictTheLinearizedStep) {
   std::vector<char> glued(f.model.skin.numVertices(), 0);
   for (const auto& g : f.model.glue) glued[g.vertex] = 1;
   std::vector<int> contact, selected;
-  for (int v = 0; v < f.model.skin.numVertices() && (contact.size() < 6 || selected.size() < 5); ++v) {
+  for (int v = 0; v < f.model.skin.numVertices() && (contact.size() < 6 || selected.size() < 5);
+       ++v) {
     if (glued[v]) continue;
-    if (contact.size() < 6 && v % 7 == 0) contact.push_back(v);
-    else if (selected.size() < 5 && v % 5 == 0) selected.push_back(v);
+    if (contact.size() < 6 && v % 7 == 0)
+      contact.push_back(v);
+    else if (selected.size() < 5 && v % 5 == 0)
+      selected.push_back(v);
   }
   const cp::CondensedFrame cf = cp::condenseFrame(f.model, d, contact, selected);
   ASSERT_EQ(cf.DQ_tau.rows(), sk.nv());
@@ -313,7 +321,8 @@ TEST(Condensation, AffineMapsPredictTheLinearizedStep) {
   cp::Actuation act;
   act.torque_nm = tau;
   act.skin_force_n = VecX::Zero(f.model.skin.numDofs());
-  for (size_t k = 0; k < contact.size(); ++k) act.skin_force_n.segment<3>(3 * contact[k]) = fc.segment<3>(3 * k);
+  for (size_t k = 0; k < contact.size(); ++k)
+    act.skin_force_n.segment<3>(3 * contact[k]) = fc.segment<3>(3 * k);
   fem::NewtonOptions one;
   one.max_iterations = 1;
   const VecX q_start = d.q;
@@ -321,10 +330,12 @@ TEST(Condensation, AffineMapsPredictTheLinearizedStep) {
   VecX dq(sk.nv());
   multibody::difference(sk, q_start, d.q, dq);
   const VecX dq_pred = cf.dq0 + cf.DQ_tau * tau + cf.DQ_f * fc;
-  EXPECT_LT((dq - dq_pred).norm(), 1e-7 * std::max(1e-3, dq.norm())) << dq.transpose() << "\n" << dq_pred.transpose();
+  EXPECT_LT((dq - dq_pred).norm(), 1e-7 * std::max(1e-3, dq.norm())) << dq.transpose() << "\n"
+                                                                     << dq_pred.transpose();
   const VecX x_pred = cf.x0 + cf.X_tau * tau + cf.X_f * fc;
   for (size_t k = 0; k < selected.size(); ++k)
-    EXPECT_LT((d.fem.x.segment<3>(3 * selected[k]) - x_pred.segment<3>(3 * k)).norm(), 1e-9) << "vertex " << selected[k];
+    EXPECT_LT((d.fem.x.segment<3>(3 * selected[k]) - x_pred.segment<3>(3 * k)).norm(), 1e-9)
+        << "vertex " << selected[k];
   // The torque map is not trivial: the torque moves the knee and, through the skin, the root.
   EXPECT_GT(std::abs(cf.DQ_tau(6, 0)), 0.0);
   EXPECT_GT(cf.DQ_tau.topRows(6).norm(), 0.0);

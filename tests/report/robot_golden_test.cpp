@@ -1,5 +1,6 @@
 // Golden renders of the built-in robots: the renderer, the robot scene and the robots' data
-// (skeleton, body meshes) together. Regenerate with SKINBOT_UPDATE_GOLDEN=1 (docs/golden_images.md).
+// (skeleton, body meshes) together. Regenerate with SKINBOT_UPDATE_GOLDEN=1
+// (docs/golden_images.md).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -17,7 +18,8 @@ class RobotGolden : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(RobotGolden, PerspectiveRenderMatchesTheGoldenImage) {
   const std::string name = GetParam();
-  const design::RobotSpec robot = design::loadRobot(fs::path(SKINBOT_SOURCE_DIR) / "robots" / name / "robot.toml");
+  const design::RobotSpec robot =
+      design::loadRobot(fs::path(SKINBOT_SOURCE_DIR) / "robots" / name / "robot.toml");
   const auto body = std::make_shared<const TriMesh>(robot.body_mesh);
   const report::render::Scene scene = report::restPoseScene(robot, body);
   report::render::RenderOptions ro;

@@ -19,17 +19,17 @@ enum class ContactMode : char { kFree, kStick, kSlide };
 /// What one coupled step did (also kept in CoupledData::last).
 struct CoupledStepReport {
   int step_index = 0;
-  int newton_iterations = 0;       ///< summed over contact rounds
+  int newton_iterations = 0;  ///< summed over contact rounds
   int contact_rounds = 0;
-  bool contact_converged = true;   ///< false: max_rounds reached with the active set changing
-  bool newton_converged = true;    ///< false in any round: max iterations reached
-  int saturated_joints = 0;        ///< joints whose torque hit the motor limit
+  bool contact_converged = true;  ///< false: max_rounds reached with the active set changing
+  bool newton_converged = true;   ///< false in any round: max iterations reached
+  int saturated_joints = 0;       ///< joints whose torque hit the motor limit
   int stick_contacts = 0, slide_contacts = 0;
   double contact_normal_force_n = 0;  ///< total ground normal force (N)
-  double glue_violation_max_m = 0;  ///< max |x_glue - (R(q+) r + t(q+))| after the step (m)
-  double penetration_max_m = 0;     ///< max depth of a skin vertex below the ground after the step
-  double residual_n = 0;            ///< last max |gradient| over free dofs (N)
-  double energy_j = 0;              ///< total mechanical energy after the step (J)
+  double glue_violation_max_m = 0;    ///< max |x_glue - (R(q+) r + t(q+))| after the step (m)
+  double penetration_max_m = 0;  ///< max depth of a skin vertex below the ground after the step
+  double residual_n = 0;         ///< last max |gradient| over free dofs (N)
+  double energy_j = 0;           ///< total mechanical energy after the step (J)
   // Wall-clock breakdown (s).
   double assembly_s = 0, factorization_s = 0, solve_s = 0, skeleton_s = 0, total_s = 0;
 };
@@ -40,11 +40,11 @@ struct CoupledData {
   CoupledData(const CoupledModel& model, const VecX& q0);
 
   // ---- state ----
-  VecX q, v;          ///< skeleton configuration (nq) and velocity (nv), model.h conventions
-  multibody::Data mb; ///< skeleton caches
-  fem::FemData fem;   ///< skin state fem.x, fem.v (3 #V, m and m/s, world) and workspaces
-  VecX tau;           ///< nv generalized forces applied by the motors in the last step (N·m)
-  VecX glue_force;    ///< 3 #glue force on the skin at each glue vertex in the last step (N)
+  VecX q, v;           ///< skeleton configuration (nq) and velocity (nv), model.h conventions
+  multibody::Data mb;  ///< skeleton caches
+  fem::FemData fem;    ///< skin state fem.x, fem.v (3 #V, m and m/s, world) and workspaces
+  VecX tau;            ///< nv generalized forces applied by the motors in the last step (N·m)
+  VecX glue_force;     ///< 3 #glue force on the skin at each glue vertex in the last step (N)
   std::vector<ContactMode> contact_mode;  ///< per contact candidate
   std::vector<Vec3> contact_force;        ///< per candidate: ground force on the skin (N)
   std::vector<Vec2> contact_anchor;       ///< per candidate: stick position (x, y) (m)
@@ -52,13 +52,13 @@ struct CoupledData {
   CoupledStepReport last;
 
   // ---- workspaces ----
-  std::vector<int> candidates;          ///< contact candidate vertices (resolved)
-  std::vector<char> glue_dof;           ///< 3 #V: 1 on glue dofs
-  std::vector<char> constrained_dof;    ///< 3 #V: glue or contact-fixed this round
-  MatX Jg;                              ///< 3 #glue x nv: glue point Jacobian at q
-  VecX phi0;                            ///< 3 #glue: glue points at q (m)
-  Eigen::SparseMatrix<double> H;        ///< full skin Hessian (lower) of the incremental potential
-  Eigen::SparseMatrix<double> Hff;      ///< H with constrained rows/cols replaced by identity
+  std::vector<int> candidates;        ///< contact candidate vertices (resolved)
+  std::vector<char> glue_dof;         ///< 3 #V: 1 on glue dofs
+  std::vector<char> constrained_dof;  ///< 3 #V: glue or contact-fixed this round
+  MatX Jg;                            ///< 3 #glue x nv: glue point Jacobian at q
+  VecX phi0;                          ///< 3 #glue: glue points at q (m)
+  Eigen::SparseMatrix<double> H;      ///< full skin Hessian (lower) of the incremental potential
+  Eigen::SparseMatrix<double> Hff;    ///< H with constrained rows/cols replaced by identity
   linalg::SparseCholesky factor;
   VecX grad, y, y_trial, w, w_trial, dw, dy, z, g_w;
   MatX P, Y, S;

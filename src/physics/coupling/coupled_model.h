@@ -14,9 +14,9 @@ namespace skinbot::physics::coupling {
 
 /// A skin vertex glued to a point fixed in a link: C = R_WL(q) p_LP + p_WL(q) - x_v = 0.
 struct GlueVertex {
-  int vertex = -1;          ///< skin vertex index
-  int link = -1;            ///< skeleton link index
-  Vec3 p_LP = Vec3::Zero(); ///< attachment point in the link frame L (m)
+  int vertex = -1;           ///< skin vertex index
+  int link = -1;             ///< skeleton link index
+  Vec3 p_LP = Vec3::Zero();  ///< attachment point in the link frame L (m)
 };
 
 /// Ground contact of skin vertices with the plane z = ground_z_m (normal +z), Coulomb
@@ -25,8 +25,8 @@ struct GlueVertex {
 struct ContactSettings {
   bool enabled = true;
   double ground_z_m = 0.0;
-  double friction_mu = 0.8;             ///< Coulomb coefficient, >= 0
-  int max_rounds = 10;                  ///< active-set rounds per step, >= 1
+  double friction_mu = 0.8;  ///< Coulomb coefficient, >= 0
+  int max_rounds = 10;       ///< active-set rounds per step, >= 1
   /// Skin vertices that may touch the ground (e.g. the sole vertices); empty = all vertices.
   std::vector<int> candidates;
   double penetration_tolerance_m = 1e-5;  ///< a free vertex deeper than this is activated
@@ -41,17 +41,17 @@ enum class JointDrive {
 };
 
 struct ServoGains {
-  double kp_nm_per_rad = 20.0;   ///< > 0
-  double kd_nms_per_rad = 0.3;   ///< >= 0
+  double kp_nm_per_rad = 20.0;  ///< > 0
+  double kd_nms_per_rad = 0.3;  ///< >= 0
 };
 
 struct CoupledModel {
   multibody::Model skeleton;
-  fem::FemModel skin;             ///< no fixed vertices: the glue moves them
-  std::vector<GlueVertex> glue;   ///< distinct skin vertices
+  fem::FemModel skin;            ///< no fixed vertices: the glue moves them
+  std::vector<GlueVertex> glue;  ///< distinct skin vertices
   ContactSettings contact;
   ServoGains servo;
-  bool saturate_torques = true;   ///< |tau_j| <= links[j+1].torque_limit_nm where that is > 0
+  bool saturate_torques = true;  ///< |tau_j| <= links[j+1].torque_limit_nm where that is > 0
   double timestep_s = 0.005;
 };
 

@@ -27,7 +27,8 @@ CoupledData::CoupledData(const CoupledModel& model, const VecX& q0)
   if (q0.size() != model.skeleton.nq())
     throwBadInput("CoupledData: q0 has " + std::to_string(q0.size()) + " entries, expected " +
                   std::to_string(model.skeleton.nq()));
-  const int nv = model.skeleton.nv(), nx = model.skin.numDofs(), ng = static_cast<int>(model.glue.size());
+  const int nv = model.skeleton.nv(), nx = model.skin.numDofs(),
+            ng = static_cast<int>(model.glue.size());
   tau = VecX::Zero(nv);
   glue_force = VecX::Zero(3 * ng);
   if (model.contact.candidates.empty()) {
@@ -85,9 +86,9 @@ enum class Dof : char { kTorque, kServo, kImposed };
 
 /// Everything that is fixed during one Newton solve (one contact round).
 struct RoundSetup {
-  std::vector<Dof> joint;      ///< per joint
-  VecX joint_torque;           ///< per joint: applied torque for kTorque (incl. saturated)
-  VecX joint_target_step;      ///< per joint: target - q_j (servo/imposed), radians
+  std::vector<Dof> joint;  ///< per joint
+  VecX joint_torque;       ///< per joint: applied torque for kTorque (incl. saturated)
+  VecX joint_target_step;  ///< per joint: target - q_j (servo/imposed), radians
 };
 
 struct Ctx {
@@ -103,8 +104,8 @@ double skeletonPotential(const Ctx& c, const RoundSetup& rs, const VecX& w, VecX
   const VecX& D = c.d.mb.damping;
   const VecX r = w - c.dt * c.d.v;
   const VecX Mr = M * r;
-  double phi = 0.5 * r.dot(Mr) / (c.dt * c.dt) + 0.5 * (D.array() * w.array().square()).sum() / c.dt +
-               c.d.mb.h.dot(w);
+  double phi = 0.5 * r.dot(Mr) / (c.dt * c.dt) +
+               0.5 * (D.array() * w.array().square()).sum() / c.dt + c.d.mb.h.dot(w);
   if (g) *g = Mr / (c.dt * c.dt) + (D.array() * w.array()).matrix() / c.dt + c.d.mb.h;
   if (Hs) {
     *Hs = M / (c.dt * c.dt);
@@ -136,7 +137,8 @@ void setGlueDofs(const Ctx& c, const VecX& q_start, const VecX& w, VecX& y, bool
   for (int i = 0; i < c.ng; ++i) {
     const GlueVertex& g = c.m.glue[static_cast<size_t>(i)];
     y.segment<3>(3 * g.vertex) = c.d.mb.p_WL[g.link] + c.d.mb.R_WL[g.link] * g.p_LP;
-    if (jacobian) c.d.Jg.middleRows<3>(3 * i) = mb::linkJacobian(sk, c.d.mb, g.link, g.p_LP).topRows<3>();
+    if (jacobian)
+      c.d.Jg.middleRows<3>(3 * i) = mb::linkJacobian(sk, c.d.mb, g.link, g.p_LP).topRows<3>();
   }
 }
 
@@ -151,73 +153,76 @@ struct NewtonSystem {
   VecX gF;  ///< 3 #V: skin gradient with constrained dofs zeroed
 };
 
-NewtonSystem assembleNewtonSystem(const Ctx& c, const VecX& q_start, const RoundSetup& rs, const VecX& w,
-                                  VecX& y) {
+NewtonSystem assembleNewtonSystem(const Ctx& c, const VecX& q_start, const RoundSetup& rs,
+                                  const VecX& w, VecX& y) {
   CoupledData& d = c.d;
   const fem::FemModel& skin = c.m.skin;
   NewtonSystem ns;
-    setGlueDofs(c, q_start, w, y, true);
-    const double e_skin = fem::incrementalPotentialGradientHessian(skin, d.fem, y, d.grad, &d.H);
-    MatX Hs;
-    const double phi_r = skeletonPotential(c, rs, w, &d.g_w, &Hs);
-    ns.phi = e_skin + phi_r;
-    // P = H Jfull restricted: rows of every dof coupled to a glue dof (H symmetric, lower stored).
-    d.P.setZero();
-    std::vector<int> glue_row_of_dof;  // dof -> row in Jg, or -1
-    glue_row_of_dof.assign(static_cast<size_t>(c.nx), -1);
-    for (int i = 0; i < c.ng; ++i)
-      for (int k = 0; k < 3; ++k) glue_row_of_dof[static_cast<size_t>(3 * c.m.glue[static_cast<size_t>(i)].vertex + k)] = 3 * i + k;
-    const auto& H = d.H;
-    for (int col = 0; col < H.outerSize(); ++col) {
-      const int gc = glue_row_of_dof[static_cast<size_t>(col)];
-      for (Eigen::SparseMatrix<double>::InnerIterator itr(H, col); itr; ++itr) {
-        const int row = static_cast<int>(itr.row());
-        const int gr = glue_row_of_dof[static_cast<size_t>(row)];
-        if (gc >= 0) d.P.row(row) += itr.value() * d.Jg.row(gc);
-        if (gr >= 0 && row != col) d.P.row(col) += itr.value() * d.Jg.row(gr);
-      }
+  setGlueDofs(c, q_start, w, y, true);
+  const double e_skin = fem::incrementalPotentialGradientHessian(skin, d.fem, y, d.grad, &d.H);
+  MatX Hs;
+  const double phi_r = skeletonPotential(c, rs, w, &d.g_w, &Hs);
+  ns.phi = e_skin + phi_r;
+  // P = H Jfull restricted: rows of every dof coupled to a glue dof (H symmetric, lower stored).
+  d.P.setZero();
+  std::vector<int> glue_row_of_dof;  // dof -> row in Jg, or -1
+  glue_row_of_dof.assign(static_cast<size_t>(c.nx), -1);
+  for (int i = 0; i < c.ng; ++i)
+    for (int k = 0; k < 3; ++k)
+      glue_row_of_dof[static_cast<size_t>(3 * c.m.glue[static_cast<size_t>(i)].vertex + k)] =
+          3 * i + k;
+  const auto& H = d.H;
+  for (int col = 0; col < H.outerSize(); ++col) {
+    const int gc = glue_row_of_dof[static_cast<size_t>(col)];
+    for (Eigen::SparseMatrix<double>::InnerIterator itr(H, col); itr; ++itr) {
+      const int row = static_cast<int>(itr.row());
+      const int gr = glue_row_of_dof[static_cast<size_t>(row)];
+      if (gc >= 0) d.P.row(row) += itr.value() * d.Jg.row(gc);
+      if (gr >= 0 && row != col) d.P.row(col) += itr.value() * d.Jg.row(gr);
     }
-    // Skeleton block: H_ww = Hs + Jg^T H_GG Jg; gradient g_w += Jg^T g_G.
-    MatX& PG = ns.PG;
-    VecX& gG = ns.gG;
-    PG.resize(3 * c.ng, c.nv);
-    gG.resize(3 * c.ng);
-    for (int i = 0; i < c.ng; ++i)
-      for (int k = 0; k < 3; ++k) {
-        const int dof = 3 * c.m.glue[static_cast<size_t>(i)].vertex + k;
-        PG.row(3 * i + k) = d.P.row(dof);
-        gG[3 * i + k] = d.grad[dof];
-      }
-    d.S = Hs + d.Jg.transpose() * PG;
-    d.g_w += d.Jg.transpose() * gG;
-    // Free-dof system: constrained rows/cols -> identity; B = P on free rows.
-    d.Hff = d.H;
-    {
-      double* val = d.Hff.valuePtr();
-      for (int col = 0; col < d.Hff.outerSize(); ++col) {
-        for (Eigen::SparseMatrix<double>::InnerIterator itr(d.Hff, col); itr; ++itr) {
-          const int row = static_cast<int>(itr.row());
-          if (d.constrained_dof[static_cast<size_t>(row)] || d.constrained_dof[static_cast<size_t>(col)]) {
-            val[&itr.valueRef() - val] = (row == col) ? 1.0 : 0.0;
-          }
+  }
+  // Skeleton block: H_ww = Hs + Jg^T H_GG Jg; gradient g_w += Jg^T g_G.
+  MatX& PG = ns.PG;
+  VecX& gG = ns.gG;
+  PG.resize(3 * c.ng, c.nv);
+  gG.resize(3 * c.ng);
+  for (int i = 0; i < c.ng; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const int dof = 3 * c.m.glue[static_cast<size_t>(i)].vertex + k;
+      PG.row(3 * i + k) = d.P.row(dof);
+      gG[3 * i + k] = d.grad[dof];
+    }
+  d.S = Hs + d.Jg.transpose() * PG;
+  d.g_w += d.Jg.transpose() * gG;
+  // Free-dof system: constrained rows/cols -> identity; B = P on free rows.
+  d.Hff = d.H;
+  {
+    double* val = d.Hff.valuePtr();
+    for (int col = 0; col < d.Hff.outerSize(); ++col) {
+      for (Eigen::SparseMatrix<double>::InnerIterator itr(d.Hff, col); itr; ++itr) {
+        const int row = static_cast<int>(itr.row());
+        if (d.constrained_dof[static_cast<size_t>(row)] ||
+            d.constrained_dof[static_cast<size_t>(col)]) {
+          val[&itr.valueRef() - val] = (row == col) ? 1.0 : 0.0;
         }
       }
     }
-    VecX& gF = ns.gF;
-    gF = d.grad;
-    for (int i = 0; i < c.nx; ++i)
-      if (d.constrained_dof[static_cast<size_t>(i)]) {
-        gF[i] = 0.0;
-        d.P.row(i).setZero();
-      }
-    // Residual check (free skin dofs and non-imposed skeleton dofs).
-    double resid = gF.cwiseAbs().maxCoeff();
-    for (int k = 0; k < c.nv; ++k) {
-      const int j = k - c.base;
-      if (j >= 0 && rs.joint[j] == Dof::kImposed) continue;
-      resid = std::max(resid, std::abs(d.g_w[k]));
+  }
+  VecX& gF = ns.gF;
+  gF = d.grad;
+  for (int i = 0; i < c.nx; ++i)
+    if (d.constrained_dof[static_cast<size_t>(i)]) {
+      gF[i] = 0.0;
+      d.P.row(i).setZero();
     }
-    ns.resid = resid;
+  // Residual check (free skin dofs and non-imposed skeleton dofs).
+  double resid = gF.cwiseAbs().maxCoeff();
+  for (int k = 0; k < c.nv; ++k) {
+    const int j = k - c.base;
+    if (j >= 0 && rs.joint[j] == Dof::kImposed) continue;
+    resid = std::max(resid, std::abs(d.g_w[k]));
+  }
+  ns.resid = resid;
   return ns;
 }
 
@@ -229,7 +234,8 @@ struct NewtonResult {
 
 /// Minimizes Phi over (w, free skin dofs) with the round's constraints.
 NewtonResult solveRound(const Ctx& c, const VecX& q_start, const RoundSetup& rs,
-                        const fem::NewtonOptions& opt, CoupledStepReport& rep, const std::string& what) {
+                        const fem::NewtonOptions& opt, CoupledStepReport& rep,
+                        const std::string& what) {
   CoupledData& d = c.d;
   const fem::FemModel& skin = c.m.skin;
   NewtonResult res;
@@ -256,7 +262,8 @@ NewtonResult solveRound(const Ctx& c, const VecX& q_start, const RoundSetup& rs,
     const VecX& gF = ns.gF;
     const VecX& gG = ns.gG;
     rep.assembly_s += nowSeconds() - t0;
-    if (!std::isfinite(resid)) throwNumerical(what + ": non-finite gradient at Newton iteration " + std::to_string(it));
+    if (!std::isfinite(resid))
+      throwNumerical(what + ": non-finite gradient at Newton iteration " + std::to_string(it));
     if (resid <= force_tol) {
       res.converged = true;
       break;
@@ -297,7 +304,8 @@ NewtonResult solveRound(const Ctx& c, const VecX& q_start, const RoundSetup& rs,
       d.w_trial = w + alpha * d.dw;
       d.y_trial = y + alpha * d.dy;
       const double phi_t = totalPhi(d.w_trial, d.y_trial);
-      if (std::isfinite(phi_t) && phi_t <= phi + opt.armijo_c * alpha * slope + 1e-12 * std::abs(phi)) {
+      if (std::isfinite(phi_t) &&
+          phi_t <= phi + opt.armijo_c * alpha * slope + 1e-12 * std::abs(phi)) {
         accepted = true;
         break;
       }
@@ -308,12 +316,14 @@ NewtonResult solveRound(const Ctx& c, const VecX& q_start, const RoundSetup& rs,
       d.w_trial = w + d.dw;
       d.y_trial = y + d.dy;
       if (!std::isfinite(totalPhi(d.w_trial, d.y_trial)))
-        throwNumerical(what + ": line search failed (a skin tetrahedron inverts along every step length)");
+        throwNumerical(what +
+                       ": line search failed (a skin tetrahedron inverts along every step length)");
     }
     if (it >= 25)
-      log::debug(what + ": Newton iteration " + std::to_string(it) + " residual " + std::to_string(resid) +
-                 " alpha " + std::to_string(alpha) + (accepted ? "" : " (Armijo fallback)") + " slope " +
-                 std::to_string(slope) + " |dw| " + std::to_string(d.dw.norm()));
+      log::debug(what + ": Newton iteration " + std::to_string(it) + " residual " +
+                 std::to_string(resid) + " alpha " + std::to_string(alpha) +
+                 (accepted ? "" : " (Armijo fallback)") + " slope " + std::to_string(slope) +
+                 " |dw| " + std::to_string(d.dw.norm()));
     w.swap(d.w_trial);
     y.swap(d.y_trial);
     ++res.iterations;
@@ -333,7 +343,8 @@ NewtonResult solveRound(const Ctx& c, const VecX& q_start, const RoundSetup& rs,
   }
   // g_w at the final iterate includes the skin's pull through the glue.
   VecX gG(3 * c.ng);
-  for (int i = 0; i < c.ng; ++i) gG.segment<3>(3 * i) = d.grad.segment<3>(3 * c.m.glue[static_cast<size_t>(i)].vertex);
+  for (int i = 0; i < c.ng; ++i)
+    gG.segment<3>(3 * i) = d.grad.segment<3>(3 * c.m.glue[static_cast<size_t>(i)].vertex);
   d.g_w += d.Jg.transpose() * gG;
   return res;
 }
@@ -344,15 +355,24 @@ CoupledStepReport coupledStep(const CoupledModel& m, CoupledData& d, const Actua
                               const fem::NewtonOptions& newton) {
   const double t_start = nowSeconds();
   const auto& sk = m.skeleton;
-  Ctx c{m, d, m.timestep_s, sk.nv(), m.skin.numDofs(), static_cast<int>(m.glue.size()), sk.numJoints(),
+  Ctx c{m,
+        d,
+        m.timestep_s,
+        sk.nv(),
+        m.skin.numDofs(),
+        static_cast<int>(m.glue.size()),
+        sk.numJoints(),
         sk.floating_base ? 6 : 0};
   const std::string what = "coupled step " + std::to_string(d.step_index);
   if (!act.drive.empty() && static_cast<int>(act.drive.size()) != c.nj)
-    throwBadInput(what + ": actuation has " + std::to_string(act.drive.size()) + " drives, expected " + std::to_string(c.nj));
+    throwBadInput(what + ": actuation has " + std::to_string(act.drive.size()) +
+                  " drives, expected " + std::to_string(c.nj));
   if (act.torque_nm.size() != 0 && act.torque_nm.size() != c.nj)
-    throwBadInput(what + ": actuation torque has " + std::to_string(act.torque_nm.size()) + " entries, expected " + std::to_string(c.nj));
+    throwBadInput(what + ": actuation torque has " + std::to_string(act.torque_nm.size()) +
+                  " entries, expected " + std::to_string(c.nj));
   if (act.target_rad.size() != 0 && act.target_rad.size() != c.nj)
-    throwBadInput(what + ": actuation target has " + std::to_string(act.target_rad.size()) + " entries, expected " + std::to_string(c.nj));
+    throwBadInput(what + ": actuation target has " + std::to_string(act.target_rad.size()) +
+                  " entries, expected " + std::to_string(c.nj));
   CoupledStepReport rep;
   rep.step_index = d.step_index;
   const VecX q_start = d.q, v_start = d.v, x_start = d.fem.x, xd_start = d.fem.v;
@@ -376,12 +396,14 @@ CoupledStepReport coupledStep(const CoupledModel& m, CoupledData& d, const Actua
   rs.joint_torque = VecX::Zero(c.nj);
   rs.joint_target_step = VecX::Zero(c.nj);
   for (int j = 0; j < c.nj; ++j) {
-    const JointDrive drv = act.drive.empty() ? JointDrive::kTorque : act.drive[static_cast<size_t>(j)];
+    const JointDrive drv =
+        act.drive.empty() ? JointDrive::kTorque : act.drive[static_cast<size_t>(j)];
     if (drv == JointDrive::kTorque) {
       rs.joint[j] = Dof::kTorque;
       rs.joint_torque[j] = act.torque_nm.size() ? act.torque_nm[j] : 0.0;
     } else {
-      if (act.target_rad.size() == 0) throwBadInput(what + ": servo or imposed joints need target angles");
+      if (act.target_rad.size() == 0)
+        throwBadInput(what + ": servo or imposed joints need target angles");
       rs.joint[j] = drv == JointDrive::kServo ? Dof::kServo : Dof::kImposed;
       rs.joint_target_step[j] = act.target_rad[j] - d.q[sk.jointQIndex(j)];
     }
@@ -402,8 +424,8 @@ CoupledStepReport coupledStep(const CoupledModel& m, CoupledData& d, const Actua
   VecX base_force = m.skin.gravity_force_W;
   if (act.skin_force_n.size() != 0) {
     if (act.skin_force_n.size() != c.nx)
-      throwBadInput(what + ": skin_force_n has " + std::to_string(act.skin_force_n.size()) + " entries, expected 3 #V = " +
-                    std::to_string(c.nx));
+      throwBadInput(what + ": skin_force_n has " + std::to_string(act.skin_force_n.size()) +
+                    " entries, expected 3 #V = " + std::to_string(c.nx));
     base_force += act.skin_force_n;
   }
 
@@ -462,9 +484,12 @@ CoupledStepReport coupledStep(const CoupledModel& m, CoupledData& d, const Actua
       for (int j = 0; j < c.nj; ++j) {
         const int k = c.base + j;
         double tj = 0;
-        if (rs.joint[j] == Dof::kServo) tj = kp * (rs.joint_target_step[j] - d.w[k]) - kd * d.w[k] / c.dt;
-        else if (rs.joint[j] == Dof::kImposed) tj = d.g_w[k];  // the torque the motion needs
-        else continue;
+        if (rs.joint[j] == Dof::kServo)
+          tj = kp * (rs.joint_target_step[j] - d.w[k]) - kd * d.w[k] / c.dt;
+        else if (rs.joint[j] == Dof::kImposed)
+          tj = d.g_w[k];  // the torque the motion needs
+        else
+          continue;
         if (m.saturate_torques && limitOf(j) > 0 && std::abs(tj) > limitOf(j)) {
           rs.joint[j] = Dof::kTorque;
           rs.joint_torque[j] = std::copysign(limitOf(j), tj);
@@ -487,13 +512,15 @@ CoupledStepReport coupledStep(const CoupledModel& m, CoupledData& d, const Actua
             continue;
           }
           Vec3 f = d.grad.segment<3>(3 * vtx);  // ground force on the skin
-          if (mode == ContactMode::kSlide) f.head<2>() = -m.contact.friction_mu * std::max(f.z(), 0.0) * slide_dir[k];
+          if (mode == ContactMode::kSlide)
+            f.head<2>() = -m.contact.friction_mu * std::max(f.z(), 0.0) * slide_dir[k];
           d.contact_force[k] = f;
           if (f.z() <= 0) {  // breaking: the ground would have to pull
             d.contact_mode[k] = ContactMode::kFree;
             d.contact_force[k].setZero();
             changed = true;
-          } else if (mode == ContactMode::kStick && f.head<2>().norm() > m.contact.friction_mu * f.z() * (1 + 1e-9)) {
+          } else if (mode == ContactMode::kStick &&
+                     f.head<2>().norm() > m.contact.friction_mu * f.z() * (1 + 1e-9)) {
             d.contact_mode[k] = ContactMode::kSlide;
             slide_dir[k] = -f.head<2>().normalized();  // it slips against the holding force
             changed = true;
@@ -528,8 +555,10 @@ CoupledStepReport coupledStep(const CoupledModel& m, CoupledData& d, const Actua
   const VecX glue_exact = gluePoints(m, d, q_next);
   rep.glue_violation_max_m = 0.0;
   for (int i = 0; i < c.ng; ++i)
-    rep.glue_violation_max_m = std::max(rep.glue_violation_max_m,
-        (y.segment<3>(3 * m.glue[static_cast<size_t>(i)].vertex) - glue_exact.segment<3>(3 * i)).norm());
+    rep.glue_violation_max_m = std::max(
+        rep.glue_violation_max_m,
+        (y.segment<3>(3 * m.glue[static_cast<size_t>(i)].vertex) - glue_exact.segment<3>(3 * i))
+            .norm());
   const VecX xd_next = (y - x_start) / c.dt;
   if (!q_next.allFinite() || !v_next.allFinite() || !y.allFinite() || !xd_next.allFinite()) {
     d.q = q_start;
@@ -544,9 +573,12 @@ CoupledStepReport coupledStep(const CoupledModel& m, CoupledData& d, const Actua
   const double kp = m.servo.kp_nm_per_rad, kd = m.servo.kd_nms_per_rad;
   for (int j = 0; j < c.nj; ++j) {
     const int k = c.base + j;
-    if (rs.joint[j] == Dof::kTorque) d.tau[k] = rs.joint_torque[j];
-    else if (rs.joint[j] == Dof::kServo) d.tau[k] = kp * (rs.joint_target_step[j] - w[k]) - kd * w[k] / c.dt;
-    else d.tau[k] = d.g_w[k];
+    if (rs.joint[j] == Dof::kTorque)
+      d.tau[k] = rs.joint_torque[j];
+    else if (rs.joint[j] == Dof::kServo)
+      d.tau[k] = kp * (rs.joint_target_step[j] - w[k]) - kd * w[k] / c.dt;
+    else
+      d.tau[k] = d.g_w[k];
   }
   d.q = q_next;
   d.v = v_next;
@@ -573,14 +605,23 @@ CondensedFrame condenseFrame(const CoupledModel& m, CoupledData& d, const std::v
                              const std::vector<int>& selected) {
   const double t_start = nowSeconds();
   const auto& sk = m.skeleton;
-  Ctx c{m, d, m.timestep_s, sk.nv(), m.skin.numDofs(), static_cast<int>(m.glue.size()), sk.numJoints(),
+  Ctx c{m,
+        d,
+        m.timestep_s,
+        sk.nv(),
+        m.skin.numDofs(),
+        static_cast<int>(m.glue.size()),
+        sk.numJoints(),
         sk.floating_base ? 6 : 0};
   for (int v : contact) {
-    if (v < 0 || v >= m.skin.numVertices()) throwBadInput("condenseFrame: contact vertex " + std::to_string(v) + " out of range");
-    if (d.glue_dof[static_cast<size_t>(3 * v)]) throwBadInput("condenseFrame: contact vertex " + std::to_string(v) + " is a glue vertex");
+    if (v < 0 || v >= m.skin.numVertices())
+      throwBadInput("condenseFrame: contact vertex " + std::to_string(v) + " out of range");
+    if (d.glue_dof[static_cast<size_t>(3 * v)])
+      throwBadInput("condenseFrame: contact vertex " + std::to_string(v) + " is a glue vertex");
   }
   for (int v : selected)
-    if (v < 0 || v >= m.skin.numVertices()) throwBadInput("condenseFrame: selected vertex " + std::to_string(v) + " out of range");
+    if (v < 0 || v >= m.skin.numVertices())
+      throwBadInput("condenseFrame: selected vertex " + std::to_string(v) + " out of range");
   CondensedFrame cf;
   double t0 = nowSeconds();
   mb::massMatrix(sk, d.mb, d.q);
@@ -612,7 +653,8 @@ CondensedFrame condenseFrame(const CoupledModel& m, CoupledData& d, const std::v
   rhs.leftCols(c.nv) = d.P;
   rhs.col(c.nv) = ns.gF;
   for (int k = 0; k < nc; ++k)
-    for (int a = 0; a < 3; ++a) rhs(3 * contact[static_cast<size_t>(k)] + a, c.nv + 1 + 3 * k + a) = 1.0;
+    for (int a = 0; a < 3; ++a)
+      rhs(3 * contact[static_cast<size_t>(k)] + a, c.nv + 1 + 3 * k + a) = 1.0;
   const MatX sol = d.factor.solve(rhs);
   cf.solve_s = nowSeconds() - t0;
   const MatX Y = sol.leftCols(c.nv);
@@ -634,7 +676,8 @@ CondensedFrame condenseFrame(const CoupledModel& m, CoupledData& d, const std::v
   auto skinDelta = [&](const VecX& dw, const VecX& dyF) {
     VecX dy = dyF;
     const VecX dyg = d.Jg * dw;
-    for (int i = 0; i < c.ng; ++i) dy.segment<3>(3 * m.glue[static_cast<size_t>(i)].vertex) = dyg.segment<3>(3 * i);
+    for (int i = 0; i < c.ng; ++i)
+      dy.segment<3>(3 * m.glue[static_cast<size_t>(i)].vertex) = dyg.segment<3>(3 * i);
     return dy;
   };
   const int ns_sel = static_cast<int>(selected.size());
@@ -642,10 +685,13 @@ CondensedFrame condenseFrame(const CoupledModel& m, CoupledData& d, const std::v
   cf.X_tau.resize(3 * ns_sel, c.nj);
   cf.X_f.resize(3 * ns_sel, 3 * nc);
   const VecX dy0 = skinDelta(dw0, VecX(-z - Y * dw0));
-  for (int k = 0; k < ns_sel; ++k) cf.x0.segment<3>(3 * k) = y.segment<3>(3 * selected[static_cast<size_t>(k)]) + dy0.segment<3>(3 * selected[static_cast<size_t>(k)]);
+  for (int k = 0; k < ns_sel; ++k)
+    cf.x0.segment<3>(3 * k) = y.segment<3>(3 * selected[static_cast<size_t>(k)]) +
+                              dy0.segment<3>(3 * selected[static_cast<size_t>(k)]);
   MatX DY_tau(c.nx, c.nj), DY_f(c.nx, 3 * nc);
   for (int j = 0; j < c.nj; ++j) DY_tau.col(j) = skinDelta(DW_tau.col(j), VecX(-Y * DW_tau.col(j)));
-  for (int k = 0; k < 3 * nc; ++k) DY_f.col(k) = skinDelta(DW_f.col(k), VecX(Z.col(k) - Y * DW_f.col(k)));
+  for (int k = 0; k < 3 * nc; ++k)
+    DY_f.col(k) = skinDelta(DW_f.col(k), VecX(Z.col(k) - Y * DW_f.col(k)));
   for (int k = 0; k < ns_sel; ++k) {
     cf.X_tau.middleRows<3>(3 * k) = DY_tau.middleRows<3>(3 * selected[static_cast<size_t>(k)]);
     cf.X_f.middleRows<3>(3 * k) = DY_f.middleRows<3>(3 * selected[static_cast<size_t>(k)]);
@@ -655,12 +701,15 @@ CondensedFrame condenseFrame(const CoupledModel& m, CoupledData& d, const std::v
     MatX out = MatX::Zero(3 * c.ng, dy.cols());
     std::vector<int> row_of(static_cast<size_t>(c.nx), -1);
     for (int i = 0; i < c.ng; ++i)
-      for (int a = 0; a < 3; ++a) row_of[static_cast<size_t>(3 * m.glue[static_cast<size_t>(i)].vertex + a)] = 3 * i + a;
+      for (int a = 0; a < 3; ++a)
+        row_of[static_cast<size_t>(3 * m.glue[static_cast<size_t>(i)].vertex + a)] = 3 * i + a;
     for (int col = 0; col < d.H.outerSize(); ++col)
       for (Eigen::SparseMatrix<double>::InnerIterator it(d.H, col); it; ++it) {
         const int row = static_cast<int>(it.row());
-        if (row_of[static_cast<size_t>(row)] >= 0) out.row(row_of[static_cast<size_t>(row)]) += it.value() * dy.row(col);
-        if (row != col && row_of[static_cast<size_t>(col)] >= 0) out.row(row_of[static_cast<size_t>(col)]) += it.value() * dy.row(row);
+        if (row_of[static_cast<size_t>(row)] >= 0)
+          out.row(row_of[static_cast<size_t>(row)]) += it.value() * dy.row(col);
+        if (row != col && row_of[static_cast<size_t>(col)] >= 0)
+          out.row(row_of[static_cast<size_t>(col)]) += it.value() * dy.row(row);
       }
     return out;
   };

@@ -28,7 +28,7 @@ struct Actuation {
   std::vector<JointDrive> drive;  ///< per joint; empty = all kTorque
   VecX torque_nm;                 ///< kTorque joints (N·m); empty = zero
   VecX target_rad;                ///< kServo / kImposed joints: angle at the end of the step
-  VecX skin_force_n;              ///< 3 #V external forces on skin vertices (N, world); empty = none
+  VecX skin_force_n;  ///< 3 #V external forces on skin vertices (N, world); empty = none
 };
 
 /// Advances data by model.timestep_s. Throws Error(kBadInput) on size mismatches and
