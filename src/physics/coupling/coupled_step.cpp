@@ -349,20 +349,36 @@ NewtonResult solveRound(const Ctx& c, const VecX& q_start, const RoundSetup& rs,
   return res;
 }
 
+Ctx makeCtx(const CoupledModel& m, CoupledData& d) {
+  const auto& sk = m.skeleton;
+  return Ctx{m,
+             d,
+             m.timestep_s,
+             sk.nv(),
+             m.skin.numDofs(),
+             static_cast<int>(m.glue.size()),
+             sk.numJoints(),
+             sk.floating_base ? 6 : 0};
+}
+
+/// Backward-Euler terms of the skin's incremental potential for a step from (x, v).
+void setSkinStepTerms(const CoupledModel& m, CoupledData& d, double dt) {
+  fem::IncrementalPotentialTerms& T = d.fem.terms;
+  T.inertia_weight = 1.0 / (dt * dt);
+  T.mass_damping_weight = m.skin.rayleigh_alpha_per_s / dt;
+  T.stiffness_damping_weight = 0.0;  // stiffness damping is not used in the coupled step
+  T.x_ref = d.fem.x;
+  T.x_hat = d.fem.x + dt * d.fem.v;
+  T.force = m.skin.gravity_force_W;
+}
+
 }  // namespace
 
 CoupledStepReport coupledStep(const CoupledModel& m, CoupledData& d, const Actuation& act,
                               const fem::NewtonOptions& newton) {
   const double t_start = nowSeconds();
   const auto& sk = m.skeleton;
-  Ctx c{m,
-        d,
-        m.timestep_s,
-        sk.nv(),
-        m.skin.numDofs(),
-        static_cast<int>(m.glue.size()),
-        sk.numJoints(),
-        sk.floating_base ? 6 : 0};
+  const Ctx c = makeCtx(m, d);
   const std::string what = "coupled step " + std::to_string(d.step_index);
   if (!act.drive.empty() && static_cast<int>(act.drive.size()) != c.nj)
     throwBadInput(what + ": actuation has " + std::to_string(act.drive.size()) +
@@ -415,12 +431,8 @@ CoupledStepReport coupledStep(const CoupledModel& m, CoupledData& d, const Actua
         rs.joint_torque[j] = std::clamp(rs.joint_torque[j], -limitOf(j), limitOf(j));
 
   // ---- skin terms (backward Euler) ----
+  setSkinStepTerms(m, d, c.dt);
   fem::IncrementalPotentialTerms& T = d.fem.terms;
-  T.inertia_weight = 1.0 / (c.dt * c.dt);
-  T.mass_damping_weight = m.skin.rayleigh_alpha_per_s / c.dt;
-  T.stiffness_damping_weight = 0.0;  // stiffness damping is not used in the coupled step
-  T.x_ref = d.fem.x;
-  T.x_hat = d.fem.x + c.dt * d.fem.v;
   VecX base_force = m.skin.gravity_force_W;
   if (act.skin_force_n.size() != 0) {
     if (act.skin_force_n.size() != c.nx)
@@ -605,14 +617,7 @@ CondensedFrame condenseFrame(const CoupledModel& m, CoupledData& d, const std::v
                              const std::vector<int>& selected) {
   const double t_start = nowSeconds();
   const auto& sk = m.skeleton;
-  Ctx c{m,
-        d,
-        m.timestep_s,
-        sk.nv(),
-        m.skin.numDofs(),
-        static_cast<int>(m.glue.size()),
-        sk.numJoints(),
-        sk.floating_base ? 6 : 0};
+  const Ctx c = makeCtx(m, d);
   for (int v : contact) {
     if (v < 0 || v >= m.skin.numVertices())
       throwBadInput("condenseFrame: contact vertex " + std::to_string(v) + " out of range");
@@ -630,13 +635,8 @@ CondensedFrame condenseFrame(const CoupledModel& m, CoupledData& d, const std::v
   rs.joint.assign(static_cast<size_t>(c.nj), Dof::kTorque);
   rs.joint_torque = VecX::Zero(c.nj);  // tau enters linearly below
   rs.joint_target_step = VecX::Zero(c.nj);
-  fem::IncrementalPotentialTerms& T = d.fem.terms;
-  T.inertia_weight = 1.0 / (c.dt * c.dt);
-  T.mass_damping_weight = m.skin.rayleigh_alpha_per_s / c.dt;
-  T.stiffness_damping_weight = 0.0;
-  T.x_ref = d.fem.x;
-  T.x_hat = d.fem.x + c.dt * d.fem.v;
-  T.force = m.skin.gravity_force_W;
+  setSkinStepTerms(m, d, c.dt);
+  const fem::IncrementalPotentialTerms& T = d.fem.terms;
   d.constrained_dof = d.glue_dof;
   VecX w = c.dt * d.v;
   VecX y = T.x_hat;
