@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -47,10 +48,18 @@ TEST_P(BuiltinRobot, FeetStandOnTheGroundAtRest) {
   const design::RobotSpec r = builtin(GetParam().name);
   double min_z = 1e9;
   int feet = 0;
-  for (const auto& l : r.links)
-    if (l.kind == "leg") min_z = std::min(min_z, l.endW().z()), feet += 0;
+  for (const auto& l : r.links) {
+    if (l.kind != "leg") continue;
+    min_z = std::min(min_z, l.endW().z());
+    const bool last = r.linkIndex(l.leg + "_" + l.name.substr(l.leg.size() + 1)) >= 0 &&
+                      std::none_of(r.links.begin(), r.links.end(),
+                                   [&](const auto& c) { return c.parent == &l - r.links.data(); });
+    if (!last) continue;
+    ++feet;  // every foot tip stands on its sole, not only the lowest one
+    EXPECT_NEAR(l.endW().z(), r.skin.foot_thickness_m, 1e-12) << l.name;
+  }
+  EXPECT_EQ(feet, 4);
   EXPECT_NEAR(min_z, r.skin.foot_thickness_m, 1e-12);
-  (void)feet;
 }
 
 TEST_P(BuiltinRobot, BodyMeshIsWatertightAndHasTheDeclaredSize) {

@@ -189,7 +189,7 @@ TEST(CoupledStep, EliminationMatchesTheKktSystemOfOneLinearizedStep) {
   // Our step with a single Newton iteration.
   fem::NewtonOptions one;
   one.max_iterations = 1;
-  const VecX q_start = d.q, x_start = d.fem.x;
+  const VecX q_start = d.q;
   cp::coupledStep(f.model, d, {}, one);
   VecX w(nv);
   multibody::difference(sk, q_start, d.q, w);
@@ -209,8 +209,8 @@ TEST(CoupledStep, EliminationMatchesTheKktSystemOfOneLinearizedStep) {
       scale = std::max(scale, std::abs(sol[nv + i]));
     }
   EXPECT_LT(err, 1e-6 * scale) << "free skin dofs";
-  // The multipliers are the glue forces: mu = force on the skin at each glue dof, up to sign.
-  (void)x_start;
+  // (The multipliers, i.e. the glue forces, are checked by the skin's force balance in
+  // Condensation.AffineMapsPredictTheLinearizedStep.)
 }
 
 TEST(CoupledStep, HangingSkinIsCarriedByTheGlue) {

@@ -54,6 +54,7 @@ struct CoupledData {
   // ---- workspaces ----
   std::vector<int> candidates;        ///< contact candidate vertices (resolved)
   std::vector<char> glue_dof;         ///< 3 #V: 1 on glue dofs
+  std::vector<int> glue_row_of_dof;   ///< 3 #V: row of the dof in Jg (3 glue + axis), or -1
   std::vector<char> constrained_dof;  ///< 3 #V: glue or contact-fixed this round
   MatX Jg;                            ///< 3 #glue x nv: glue point Jacobian at q
   VecX phi0;                          ///< 3 #glue: glue points at q (m)

@@ -41,8 +41,13 @@ CoupledData::CoupledData(const CoupledModel& model, const VecX& q0)
   contact_force.assign(candidates.size(), Vec3::Zero());
   contact_anchor.assign(candidates.size(), Vec2::Zero());
   glue_dof.assign(static_cast<size_t>(nx), 0);
-  for (const GlueVertex& g : model.glue)
-    for (int c = 0; c < 3; ++c) glue_dof[static_cast<size_t>(3 * g.vertex + c)] = 1;
+  glue_row_of_dof.assign(static_cast<size_t>(nx), -1);
+  for (int i = 0; i < ng; ++i)
+    for (int c = 0; c < 3; ++c) {
+      const size_t dof = static_cast<size_t>(3 * model.glue[static_cast<size_t>(i)].vertex + c);
+      glue_dof[dof] = 1;
+      glue_row_of_dof[dof] = 3 * i + c;
+    }
   constrained_dof = glue_dof;
   Jg = MatX::Zero(3 * ng, nv);
   phi0 = VecX::Zero(3 * ng);
@@ -165,12 +170,7 @@ NewtonSystem assembleNewtonSystem(const Ctx& c, const VecX& q_start, const Round
   ns.phi = e_skin + phi_r;
   // P = H Jfull restricted: rows of every dof coupled to a glue dof (H symmetric, lower stored).
   d.P.setZero();
-  std::vector<int> glue_row_of_dof;  // dof -> row in Jg, or -1
-  glue_row_of_dof.assign(static_cast<size_t>(c.nx), -1);
-  for (int i = 0; i < c.ng; ++i)
-    for (int k = 0; k < 3; ++k)
-      glue_row_of_dof[static_cast<size_t>(3 * c.m.glue[static_cast<size_t>(i)].vertex + k)] =
-          3 * i + k;
+  const std::vector<int>& glue_row_of_dof = d.glue_row_of_dof;
   const auto& H = d.H;
   for (int col = 0; col < H.outerSize(); ++col) {
     const int gc = glue_row_of_dof[static_cast<size_t>(col)];
@@ -699,10 +699,7 @@ CondensedFrame condenseFrame(const CoupledModel& m, CoupledData& d, const std::v
   // Glue forces: lambda = g_G + (rows G of H) dy, linearized.
   auto glueRows = [&](const MatX& dy) {
     MatX out = MatX::Zero(3 * c.ng, dy.cols());
-    std::vector<int> row_of(static_cast<size_t>(c.nx), -1);
-    for (int i = 0; i < c.ng; ++i)
-      for (int a = 0; a < 3; ++a)
-        row_of[static_cast<size_t>(3 * m.glue[static_cast<size_t>(i)].vertex + a)] = 3 * i + a;
+    const std::vector<int>& row_of = d.glue_row_of_dof;
     for (int col = 0; col < d.H.outerSize(); ++col)
       for (Eigen::SparseMatrix<double>::InnerIterator it(d.H, col); it; ++it) {
         const int row = static_cast<int>(it.row());
