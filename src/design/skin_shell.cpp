@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -108,14 +109,14 @@ void validate(const SkinSpec& skin, const SkinShellOptions& o) {
 /// Distance along the ray p - s d (0 < s <= s_max) to where f stops decreasing (its
 /// decrease per step falls below 30% of the first step's: the medial axis of a thin part,
 /// robust to rays that pass it slightly off-centre), or +inf within reach.
-double medialDistance(const mesh::ImplicitShape& shape, const Vec3& p, const Vec3& d,
+double medialDistance(const std::function<double(const Vec3&)>& field, const Vec3& p, const Vec3& d,
                       double s_max) {
   constexpr int kSamples = 32;
   const double ds = s_max / kSamples;
-  double prev = shape.eval(p);
+  double prev = field(p);
   double first = -1;
   for (int k = 1; k <= kSamples; ++k) {
-    const double f = shape.eval(p - (k * ds) * d);
+    const double f = field(p - (k * ds) * d);
     const double drop = prev - f;
     if (first < 0) first = drop;
     if (drop <= 0 || drop < 0.3 * first) return (k - 1) * ds;
@@ -131,10 +132,10 @@ constexpr double kMinVisibility = 0.26;
 /// The stages of buildSkinShell on shared state (surface data, offset field, split order).
 class ShellBuilder {
  public:
-  ShellBuilder(const TriMesh& outer, const mesh::ImplicitShape& shape, const SkinSpec& skin,
-               double zone, const SkinShellOptions& opt)
+  ShellBuilder(const TriMesh& outer, const SkinBody& body, const SkinSpec& skin, double zone,
+               const SkinShellOptions& opt)
       : outer_(outer),
-        shape_(shape),
+        body_(body),
         opt_(opt),
         n_(outer.numVertices()),
         nf_(outer.numFaces()),
@@ -161,9 +162,38 @@ class ShellBuilder {
     }
     for (int v = 0; v < n_; ++v) vn_.row(v).normalize();
     raw_normal_ = vn_;
+    // Face regions, then the nominal thickness: foot-zone rule, region and point overrides.
+    face_region_ = VecXi::Zero(nf_);
+    const int regions = static_cast<int>(body.region_names.size()) + 1;
+    if (body.region_of)
+      for (int f = 0; f < nf_; ++f) {
+        const int r =
+            body.region_of((P(outer.F(f, 0)) + P(outer.F(f, 1)) + P(outer.F(f, 2))) / 3.0);
+        if (r < 0 || r >= regions)
+          throwBadInput("buildSkinShell: region " + std::to_string(r) + " of outer face " +
+                        std::to_string(f) + " is not in [0, " + std::to_string(regions) +
+                        ") (region_names has " + std::to_string(regions - 1) + " names)");
+        face_region_[f] = r;
+      }
     nominal_.resize(n_);
-    for (int v = 0; v < n_; ++v)
+    for (int v = 0; v < n_; ++v) {
       nominal_[v] = skinThicknessAt(outer.V(v, 2), skin, zone, opt.foot_blend_m);
+      double region_t = std::numeric_limits<double>::infinity();
+      for (int f : vfaces_[static_cast<size_t>(v)]) {
+        const auto r = static_cast<size_t>(face_region_[f]);
+        if (r < body.region_thickness_m.size() && body.region_thickness_m[r] > 0)
+          region_t = std::min(region_t, body.region_thickness_m[r]);
+      }
+      if (std::isfinite(region_t)) nominal_[v] = region_t;
+      if (body.thickness_m_at) {
+        const double t = body.thickness_m_at(P(v));
+        if (t > 0) nominal_[v] = t;
+      }
+    }
+    if (!body.skip_medial_clamp.empty() && static_cast<int>(body.skip_medial_clamp.size()) != n_)
+      throwBadInput("buildSkinShell: skip_medial_clamp has " +
+                    std::to_string(body.skip_medial_clamp.size()) + " entries for " +
+                    std::to_string(n_) + " outer vertices");
     scale_.resize(n_);
     depth_factor_.resize(n_);
     offset_.resize(n_);
@@ -211,12 +241,16 @@ class ShellBuilder {
     scale_[v] = min_dot > 1.0 / opt_.max_edge_scale ? 1.0 / min_dot : opt_.max_edge_scale;
     depth_factor_[v] = std::max(min_dot, 0.0);
     const double s_max = nominal_[v] * scale_[v];
-    const double medial = medialDistance(shape_, P(v), vn_.row(v).transpose(), 2.0 * s_max);
+    const bool skip = !body_.field || (!body_.skip_medial_clamp.empty() &&
+                                       body_.skip_medial_clamp[static_cast<size_t>(v)]);
+    const double medial =
+        skip ? std::numeric_limits<double>::infinity()
+             : medialDistance(body_.field, P(v), vn_.row(v).transpose(), 2.0 * s_max);
     offset_[v] = std::min(s_max, opt_.medial_fraction * medial);
     thin_[static_cast<size_t>(v)] = opt_.medial_fraction * medial < s_max;
     if (!(offset_[v] > 0))
       throwNumerical("buildSkinShell: no room for the skin under surface vertex " +
-                     std::to_string(v) + " (the implicit shape does not decrease inward there)");
+                     std::to_string(v) + " (the body field does not decrease inward there)");
   }
   void computeOffsets() {
     for (int v = 0; v < n_; ++v) computeOffset(v);
@@ -448,27 +482,16 @@ class ShellBuilder {
       }
     }
 
-    // Regions by the primitive nearest to each outer face's centroid.
+    // Regions of the outer faces (computed in the constructor).
     out.region_names = {"skin"};
-    for (const SoftRegion& r : skin.soft_regions) out.region_names.push_back(r.name);
-    std::vector<int> prim_region(shape_.primitives.size(), 0);
-    for (size_t p = 0; p < shape_.primitives.size(); ++p)
-      for (size_t r = 0; r < skin.soft_regions.size() && prim_region[p] == 0; ++r)
-        for (const std::string& name : skin.soft_regions[r].primitives)
-          if (name == shape_.primitives[p].name) prim_region[p] = static_cast<int>(r) + 1;
-    out.tet_region = VecXi::Zero(out.tets.T.rows());
-    if (!shape_.primitives.empty())
-      for (int f = 0; f < nf_; ++f) {
-        const Vec3 c = (P(outer_.F(f, 0)) + P(outer_.F(f, 1)) + P(outer_.F(f, 2))) / 3.0;
-        size_t best = 0;
-        double best_f = std::numeric_limits<double>::infinity();
-        for (size_t p = 0; p < shape_.primitives.size(); ++p) {
-          const double e = shape_.primitives[p].eval(c);
-          if (e < best_f) best_f = e, best = p;
-        }
-        out.tet_region.segment(static_cast<Eigen::Index>(f) * L_ * 3, L_ * 3)
-            .setConstant(prim_region[best]);
-      }
+    for (const std::string& r : body_.region_names) out.region_names.push_back(r);
+    out.tet_region.resize(out.tets.T.rows());
+    for (int f = 0; f < nf_; ++f)
+      out.tet_region.segment(static_cast<Eigen::Index>(f) * L_ * 3, L_ * 3)
+          .setConstant(face_region_[f]);
+    q.tet_count_by_region.assign(out.region_names.size(), 0);
+    for (Eigen::Index t = 0; t < out.tet_region.size(); ++t)
+      q.tet_count_by_region[static_cast<size_t>(out.tet_region[t])]++;
 
     // Quality.
     q.min_dihedral_deg = 180;
@@ -493,17 +516,22 @@ class ShellBuilder {
       }
     }
     q.mean_volume_m3 = q.volume_m3 / static_cast<double>(out.tets.T.rows());
+    q.mass_kg = q.volume_m3 * skin.density_kg_m3;
+    if (!(q.min_volume_m3 > 0))  // fixFlat guarantees this; a broken invariant otherwise
+      throwInternal("buildSkinShell: a tet of volume " + std::to_string(q.min_volume_m3) +
+                    " m^3 survived the offset fix");
   }
 
  private:
   [[nodiscard]] Vec3 P(int v) const { return outer_.V.row(v).transpose(); }
 
   const TriMesh& outer_;
-  const mesh::ImplicitShape& shape_;
+  const SkinBody& body_;
   const SkinShellOptions& opt_;
   int n_, nf_, L_;
   MatX3 fn_, vn_, raw_normal_;
   VecX farea_, nominal_, scale_, depth_factor_, offset_;
+  VecXi face_region_;
   std::vector<std::vector<int>> nbr_, vfaces_;
   std::vector<double> key_;  ///< per outer vertex: the split order key
   std::vector<char> thin_;   ///< per outer vertex: offset clamped at the medial axis
@@ -520,9 +548,36 @@ double skinThicknessAt(double z, const SkinSpec& skin, double zone, double blend
   return skin.foot_thickness_m + s * (skin.thickness_m - skin.foot_thickness_m);
 }
 
+SkinBody skinBodyFromShape(const mesh::ImplicitShape& shape, const SkinSpec& skin) {
+  SkinBody body;
+  body.field = [shape](const Vec3& p) { return shape.eval(p); };
+  for (const SoftRegion& r : skin.soft_regions) body.region_names.push_back(r.name);
+  std::vector<int> prim_region(shape.primitives.size(), 0);
+  for (size_t p = 0; p < shape.primitives.size(); ++p)
+    for (size_t r = 0; r < skin.soft_regions.size() && prim_region[p] == 0; ++r)
+      for (const std::string& name : skin.soft_regions[r].primitives)
+        if (name == shape.primitives[p].name) prim_region[p] = static_cast<int>(r) + 1;
+  if (!shape.primitives.empty())
+    body.region_of = [prims = shape.primitives, prim_region](const Vec3& c) {
+      size_t best = 0;
+      double best_f = std::numeric_limits<double>::infinity();
+      for (size_t p = 0; p < prims.size(); ++p) {
+        const double e = prims[p].eval(c);
+        if (e < best_f) best_f = e, best = p;
+      }
+      return prim_region[best];
+    };
+  return body;
+}
+
 SkinShell buildSkinShell(const TriMesh& outer, const mesh::ImplicitShape& shape,
                          const SkinSpec& skin, double foot_zone_height_m,
                          const SkinShellOptions& opt) {
+  return buildSkinShell(outer, skinBodyFromShape(shape, skin), skin, foot_zone_height_m, opt);
+}
+
+SkinShell buildSkinShell(const TriMesh& outer, const SkinBody& body, const SkinSpec& skin,
+                         double foot_zone_height_m, const SkinShellOptions& opt) {
   validate(skin, opt);
   const mesh::MeshReport chk = mesh::checkMesh(outer);
   if (!chk.watertight() || chk.unreferenced_vertices > 0) {
@@ -532,7 +587,7 @@ SkinShell buildSkinShell(const TriMesh& outer, const mesh::ImplicitShape& shape,
     throwBadInput(msg);
   }
   SkinShell out;
-  ShellBuilder b(outer, shape, skin, foot_zone_height_m, opt);
+  ShellBuilder b(outer, body, skin, foot_zone_height_m, opt);
   for (int round = 0; round < opt.normal_smoothing_rounds; ++round) b.smoothDirections({});
   b.computeOffsets();
   b.fan(out.quality);

@@ -1,6 +1,7 @@
 #pragma once
 /// The skin's simulation mesh: a prism shell under the body surface, split into tetrahedra.
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -65,8 +66,38 @@ struct SkinShellQuality {
   int fix_rounds = 0;        ///< offset-reduction rounds used
   int clamped_vertices = 0;  ///< surface vertices whose thickness is below the nominal one
   double min_thickness_m = 0, max_thickness_m = 0;
-  double volume_m3 = 0;  ///< total tet volume
+  double volume_m3 = 0;  ///< total tet volume (m^3)
+  double mass_kg = 0;    ///< volume_m3 x skin density (kg)
+  /// #regions (region_names.size()): number of tets in each region.
+  std::vector<int> tet_count_by_region;
 };
+
+/// What the shell builder needs to know about the body under a surface, for bodies with or
+/// without an implicit shape (a built-in shape, a mesh distance, a grooved folding region).
+struct SkinBody {
+  /// Signed field of the body (m): < 0 inside, > 0 outside, decreasing inward near the
+  /// surface (a signed distance or a first-order bound of one). Used only for the
+  /// medial-axis clamp in thin parts; empty = no clamp (the body is thick everywhere).
+  std::function<double(const Vec3&)> field;
+  /// Region of an outer face from its centroid p_W (m): 0 = base skin, k >= 1 =
+  /// region_names[k - 1]. Empty = every face is base skin.
+  std::function<int(const Vec3&)> region_of;
+  std::vector<std::string> region_names;  ///< names of regions 1..k (not "skin")
+  /// Nominal thickness override (m) at outer vertex position p_W: a value > 0 replaces the
+  /// foot-zone rule there, <= 0 keeps it. Empty = no override.
+  std::function<double(const Vec3&)> thickness_m_at;
+  /// Per region index 0..k: thickness (m) for vertices touching a face of that region
+  /// (the smallest such override wins); <= 0 or missing entries keep the default rule.
+  std::vector<double> region_thickness_m;
+  /// #outer vertices or empty: 1 where the medial-axis clamp is skipped (surfaces whose
+  /// thin features were validated where they were made, e.g. folding teeth, whose offset
+  /// rays run along a ridge that `field` does not see).
+  std::vector<char> skip_medial_clamp;
+};
+
+/// The SkinBody of an implicit shape: field = shape.eval (copied), region = the soft region
+/// holding the primitive nearest (smallest Primitive::eval) to the face centroid.
+SkinBody skinBodyFromShape(const mesh::ImplicitShape& shape, const SkinSpec& skin);
 
 /// A prism shell of tetrahedra. Vertices are stored layer by layer: vertex k * n + i
 /// (n = surface_vertices) is the copy of outer-surface vertex i in layer k; layer 0 is the
@@ -114,5 +145,12 @@ double skinThicknessAt(double z, const SkinSpec& skin, double foot_zone_height_m
 SkinShell buildSkinShell(const TriMesh& outer, const mesh::ImplicitShape& shape,
                          const SkinSpec& skin, double foot_zone_height_m,
                          const SkinShellOptions& options = {});
+
+/// The same on any body (see SkinBody): the medial clamp uses body.field (skipped where it
+/// is empty or skip_medial_clamp is set), regions come from body.region_of, and the nominal
+/// thickness from the foot-zone rule unless body.thickness_m_at / region_thickness_m
+/// override it. quality.mass_kg uses skin.density_kg_m3. Throws as the overload above.
+SkinShell buildSkinShell(const TriMesh& outer, const SkinBody& body, const SkinSpec& skin,
+                         double foot_zone_height_m, const SkinShellOptions& options = {});
 
 }  // namespace skinbot::design
