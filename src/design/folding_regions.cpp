@@ -23,6 +23,8 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kToothThicknessFactor = 2.4;
 /// Radial window of a side: surface points within [kInner, kOuter] x its radius are cut.
 constexpr double kInner = 0.5, kOuter = 1.5, kOuterFade = 0.15;
+/// Tangential relaxation rounds of the vertices the refinement made.
+constexpr int kRelaxRounds = 3;
 
 double smoothstep(double x) {
   x = std::clamp(x, 0.0, 1.0);
@@ -338,6 +340,27 @@ TriMesh applyFoldingRegions(const TriMesh& outer, const RobotSpec& robot,
       nbr[static_cast<size_t>(m.F(f, c))].push_back(m.F(f, (c + 1) % 3));
       nbr[static_cast<size_t>(m.F(f, (c + 1) % 3))].push_back(m.F(f, c));
     }
+  // The red-green splits leave obtuse triangles; relax the new vertices tangentially (the
+  // input's vertices stay put), a few Jacobi steps of half the tangential Laplacian.
+  for (int round = 0; round < kRelaxRounds; ++round) {
+    MatX3 N = MatX3::Zero(nv, 3);
+    for (int f = 0; f < m.numFaces(); ++f) {
+      const Vec3 a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+      const Vec3 n = (b - a).cross(c - a);
+      for (int k = 0; k < 3; ++k) N.row(m.F(f, k)) += n.transpose();
+    }
+    MatX3 next = m.V;
+    for (int v = outer.numVertices(); v < nv; ++v) {
+      Vec3 c = Vec3::Zero();
+      for (int u : nbr[static_cast<size_t>(v)]) c += m.V.row(u).transpose();
+      c /= static_cast<double>(nbr[static_cast<size_t>(v)].size());
+      const Vec3 n = N.row(v).transpose().normalized();
+      Vec3 d = c - m.V.row(v).transpose();
+      d -= d.dot(n) * n;
+      next.row(v) += 0.5 * d.transpose();
+    }
+    m.V = next;
+  }
   const TriMesh smooth = m;
   std::vector<char> moved_any(static_cast<size_t>(nv), 0);
   for (const FoldingGeometry& g : geo) {

@@ -33,9 +33,9 @@ struct FoldingRegionSpec {
   double tooth_depth_m = 0.008;  ///< radial depth of each groove (m), (0, 0.05]
   /// Width of a tooth (the ridge of full-height surface between two grooves, m). Down at the
   /// groove bottom it must stay >= 2.4 x the shell thickness (checked), (0, 0.1].
-  double tooth_width_m = 0.014;
+  double tooth_width_m = 0.016;
   double gap_width_m = 0.010;         ///< width of a groove at mid-flank (m), > flank_width_m
-  double flank_width_m = 0.004;       ///< width of each smoothstep flank (m), (0, gap_width_m)
+  double flank_width_m = 0.006;       ///< width of each smoothstep flank (m), (0, gap_width_m)
   int tooth_count = 2;                ///< grooves on each bent side, [1, 12]
   bool both_sides = true;             ///< grooves on both sides of the bend (joints bend both ways)
   double axial_half_width_m = 0.015;  ///< grooves span |axial offset| <= this (m), > 0

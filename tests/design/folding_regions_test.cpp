@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/timer.h"
 #include "design/body_shape.h"
+#include "design/skin_cross_section.h"
 #include "io/config.h"
 #include "mesh/mesh_check.h"
 #include "mesh/remesh_implicit.h"
@@ -182,7 +183,8 @@ TEST(FoldingRegions, GroovesOnALimbAreDeepClosedAndLocal) {
     }
   // The folds add area; the report's per-joint figure is the whole difference.
   EXPECT_GT(rep.area_after_m2, rep.area_before_m2 * 1.01);
-  EXPECT_NEAR(j.area_added_m2, rep.area_after_m2 - rep.area_before_m2, 1e-9);
+  // (up to the tangential relaxation of the refined vertices, which barely changes area)
+  EXPECT_NEAR(j.area_added_m2, rep.area_after_m2 - rep.area_before_m2, 0.02 * j.area_added_m2);
   // The grooved patch does not intersect itself.
   EXPECT_EQ(selfIntersections(folded.V, regionFaces(folded.F, moved)), 0);
 }
@@ -230,7 +232,7 @@ TEST(FoldingRegions, BadOptionsAndUnknownJointsAreClearErrors) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("teeth are"), std::string::npos) << e.what();
   }
-  spec.tooth_width_m = 0.014;
+  spec.tooth_width_m = 0.016;
   spec.tooth_depth_m = 0.025;  // bottom inside the clearance radius
   EXPECT_THROW(design::applyFoldingRegions(l.outer, l.robot, {spec}), Error);
   spec.tooth_depth_m = 0.008;
@@ -275,7 +277,11 @@ TEST(FoldingRegions, BeetleAnklesGetTeethAndAValidShell) {
   const TriMesh folded = design::applyFoldingRegions(outer, robot, specs, &rep);
   EXPECT_TRUE(mesh::checkMesh(folded).watertight());
   EXPECT_GT(rep.area_after_m2, rep.area_before_m2);
-  const double t0 = nowSeconds();
+  double t0 = nowSeconds();
+  const design::SkinShell plain =
+      design::buildSkinShell(outer, shape.shape, robot.skin, robot.foot_zone_height_m);
+  const double plain_s = nowSeconds() - t0;
+  t0 = nowSeconds();
   const design::SkinShell s =
       design::buildSkinShell(folded, design::foldedSkinBody(shape.shape, robot, folded, rep),
                              robot.skin, robot.foot_zone_height_m);
@@ -283,6 +289,29 @@ TEST(FoldingRegions, BeetleAnklesGetTeethAndAValidShell) {
   EXPECT_EQ(s.quality.inverted_final, 0);
   EXPECT_GT(s.quality.min_volume_m3, 0);
   design::measureFoldingShell(s, rep);
+  // Cross-sections through each ankle, normal to its axis, show the teeth: the outer outline
+  // on the bent sides swings in and out by about the tooth depth.
+  for (const design::FoldingJointReport& j : rep.joints) {
+    const design::FoldingGeometry& g = j.geometry;
+    const design::CrossSection cs = design::crossSection(s, g.p_WJ, g.axis_W);
+    for (int side = 0; side < 2; ++side) {
+      double lo = 1e9, hi = 0;
+      const Vec3 dir = side == 0 ? g.bend_W : Vec3(-g.bend_W);
+      const Vec2 dir2(dir.dot(cs.u_W), dir.dot(cs.v_W));
+      for (const auto& seg : cs.outer_segments)
+        for (const Vec2& q : seg)
+          if (q.norm() < 1.4 * g.surface_radius_m[side] && q.normalized().dot(dir2) > 0.85)
+            lo = std::min(lo, q.norm()), hi = std::max(hi, q.norm());
+      EXPECT_GT(hi - lo, 0.8 * g.spec.tooth_depth_m) << j.joint << " side " << side;
+    }
+    EXPECT_GT(cs.area_m2, 0);
+    // Neither the grooved surface nor the inner surface under it intersects itself.
+    std::vector<char> moved(static_cast<size_t>(folded.numVertices()), 0);
+    for (int v : j.vertices) moved[static_cast<size_t>(v)] = 1;
+    EXPECT_EQ(selfIntersections(folded.V, regionFaces(folded.F, moved)), 0) << j.joint;
+    EXPECT_EQ(selfIntersections(s.tets.V, regionFaces(s.inner_faces, moved, s.innerVertex(0))), 0)
+        << j.joint;
+  }
   for (const design::FoldingJointReport& j : rep.joints) {
     EXPECT_EQ(j.grooves_cut, j.grooves_planned) << j.joint;
     EXPECT_NEAR(j.max_depth_m, j.geometry.spec.tooth_depth_m, 0.05 * j.geometry.spec.tooth_depth_m)
@@ -303,4 +332,6 @@ TEST(FoldingRegions, BeetleAnklesGetTeethAndAValidShell) {
       rep.vertices_before, rep.vertices_after, rep.refinement_rounds, rep.refine_s, rep.cut_s,
       s.tets.numTets(), shell_s, s.quality.min_dihedral_deg, s.quality.inverted_initial,
       s.quality.inverted_final, s.quality.volume_m3 * 1e6, s.quality.mass_kg);
+  std::printf("beetle without folds: shell %d tets in %.2f s, min dihedral %.1f deg, %.3f kg\n",
+              plain.tets.numTets(), plain_s, plain.quality.min_dihedral_deg, plain.quality.mass_kg);
 }

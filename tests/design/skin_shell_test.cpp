@@ -285,6 +285,10 @@ TEST(SkinShell, MonsterSoftRegionsCoverTheTailAndBelly) {
   for (int t = 0; t < s.tets.numTets(); ++t) count[static_cast<size_t>(s.tet_region[t])]++;
   for (int r = 0; r < 3; ++r)
     EXPECT_GT(count[static_cast<size_t>(r)], 100) << s.region_names[static_cast<size_t>(r)];
+  ASSERT_EQ(s.quality.tet_count_by_region.size(), 3u);
+  for (int r = 0; r < 3; ++r)
+    EXPECT_EQ(s.quality.tet_count_by_region[static_cast<size_t>(r)], count[static_cast<size_t>(r)]);
+  EXPECT_NEAR(s.quality.mass_kg, s.quality.volume_m3 * m.robot.skin.density_kg_m3, 1e-12);
   // Tail tets lie behind the torso, in the tail primitives' reach.
   const Vec3 torso = m.robot.links[0].p_WJ;
   for (int t = 0; t < s.tets.numTets(); ++t)
