@@ -1,0 +1,149 @@
+// Mesh booleans (mesh/mesh_boolean.h), primitives (mesh/mesh_primitives.h) and the winding
+// number (mesh/winding_number.h): analytic volumes and closedness of the results.
+#include "mesh/mesh_boolean.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+
+#include "core/error.h"
+#include "mesh/mesh_check.h"
+#include "mesh/mesh_primitives.h"
+#include "mesh/winding_number.h"
+
+using namespace skinbot;
+
+namespace {
+
+double polygonArea(double r, int n) { return 0.5 * n * r * r * std::sin(2 * std::numbers::pi / n); }
+
+void expectWatertight(const TriMesh& m, const char* what) {
+  const mesh::MeshReport rep = mesh::checkMesh(m);
+  EXPECT_TRUE(rep.watertight()) << what << ": " << ::testing::PrintToString(rep.problems());
+}
+
+mesh::Frame rotated(const Vec3& p, double angle, const Vec3& axis) {
+  mesh::Frame f;
+  f.R_WF = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+  f.p_WF = p;
+  return f;
+}
+
+}  // namespace
+
+TEST(MeshPrimitives, ClosedWithExactPolyhedralVolumes) {
+  const mesh::Frame f = rotated(Vec3(0.1, -0.2, 0.3), 0.7, Vec3(1, 2, 3));
+  const TriMesh box = mesh::makeBox(Vec3(0.01, 0.02, 0.03), f);
+  expectWatertight(box, "box");
+  EXPECT_NEAR(mesh::checkMesh(box).signed_volume_m3, 0.01 * 0.02 * 0.03, 1e-15);
+  const TriMesh cyl = mesh::makeCylinder(0.01, 0.05, 24, f);
+  expectWatertight(cyl, "cylinder");
+  EXPECT_NEAR(mesh::checkMesh(cyl).signed_volume_m3, polygonArea(0.01, 24) * 0.05, 1e-15);
+  const TriMesh sph = mesh::makeSphere(0.02, 32, 16, f);
+  expectWatertight(sph, "sphere");
+  const double vs = 4.0 / 3.0 * std::numbers::pi * std::pow(0.02, 3);
+  EXPECT_LT(mesh::checkMesh(sph).signed_volume_m3, vs);  // inscribed polyhedron
+  EXPECT_GT(mesh::checkMesh(sph).signed_volume_m3, 0.95 * vs);
+  const TriMesh cap = mesh::makeCapsule(0.01, 0.03, 32, 8, f);
+  expectWatertight(cap, "capsule");
+  const double vc = std::numbers::pi * 1e-4 * 0.03 + 4.0 / 3.0 * std::numbers::pi * 1e-6;
+  EXPECT_NEAR(mesh::checkMesh(cap).signed_volume_m3 / vc, 1.0, 0.03);
+  // Every vertex of the sphere lies on it.
+  for (int v = 0; v < sph.numVertices(); ++v)
+    EXPECT_NEAR((sph.V.row(v).transpose() - f.p_WF).norm(), 0.02, 1e-15);
+}
+
+TEST(MeshBoolean, BoxMinusCylinderHasTheAnalyticVolume) {
+  const double a = 0.04, r = 0.01;
+  const TriMesh box = mesh::makeBox(Vec3(a, a, a));
+  for (int n : {16, 64}) {
+    // A through hole along z, tilted off the axes so no face is axis-aligned with the box.
+    const TriMesh cyl = mesh::makeCylinder(r, 3 * a, n);
+    const TriMesh d = mesh::meshDifference(box, cyl);
+    expectWatertight(d, "box minus cylinder");
+    const double v = mesh::checkMesh(d).signed_volume_m3;
+    // Exactly the polygon prism removed; within discretisation of the circle.
+    EXPECT_NEAR(v, a * a * a - polygonArea(r, n) * a, 1e-12 * a * a * a) << n;
+    const double analytic = a * a * a - std::numbers::pi * r * r * a;
+    const double disc = (std::numbers::pi * r * r - polygonArea(r, n)) * a;
+    EXPECT_NEAR(v, analytic, 1.01 * disc) << n;
+    EXPECT_EQ(mesh::checkMesh(d).euler_characteristic, 0) << "a box with one hole is a torus";
+  }
+}
+
+TEST(MeshBoolean, UnionAndIntersectionOfOverlappingBoxes) {
+  const TriMesh a = mesh::makeBox(Vec3(0.02, 0.02, 0.02));
+  mesh::Frame f;
+  f.p_WF = Vec3(0.01, 0.005, 0.0);  // overlap 0.01 x 0.015 x 0.02, coplanar faces at z = ±0.01
+  const TriMesh b = mesh::makeBox(Vec3(0.02, 0.02, 0.02), f);
+  const double overlap = 0.01 * 0.015 * 0.02;
+  const TriMesh u = mesh::meshUnion(a, b);
+  const TriMesh i = mesh::meshIntersection(a, b);
+  expectWatertight(u, "union");
+  expectWatertight(i, "intersection");
+  EXPECT_NEAR(mesh::checkMesh(u).signed_volume_m3, 2 * 8e-6 - overlap, 1e-15);
+  EXPECT_NEAR(mesh::checkMesh(i).signed_volume_m3, overlap, 1e-15);
+  // Disjoint intersection is empty.
+  mesh::Frame far;
+  far.p_WF = Vec3(1, 0, 0);
+  EXPECT_EQ(mesh::meshIntersection(a, mesh::makeBox(Vec3(0.02, 0.02, 0.02), far)).numFaces(), 0);
+}
+
+TEST(MeshBoolean, ChainStaysExactAndClipHalvesASymmetricSolid) {
+  // A rotated box with a blind pocket and four holes, in one exact chain.
+  const mesh::Frame f = rotated(Vec3(0.3, 0.1, -0.2), 0.4, Vec3(0, 1, 1));
+  std::vector<mesh::BooleanStep> steps;
+  mesh::Frame pocket = f;
+  pocket.p_WF = f.apply(Vec3(0, 0, 0.01));
+  steps.push_back(
+      {mesh::BooleanOp::kDifference, mesh::makeBox(Vec3(0.02, 0.01, 0.02), pocket), "pocket"});
+  for (int k = 0; k < 4; ++k) {
+    mesh::Frame h = f;
+    h.p_WF = f.apply(Vec3(k % 2 ? 0.015 : -0.015, k / 2 ? 0.008 : -0.008, 0.01));
+    steps.push_back(
+        {mesh::BooleanOp::kDifference, mesh::makeCylinder(0.001, 0.012, 12, h), "hole"});
+  }
+  const TriMesh m = mesh::applyBooleans(mesh::makeBox(Vec3(0.04, 0.025, 0.02), f), steps);
+  expectWatertight(m, "chain");
+  const double expect =
+      0.04 * 0.025 * 0.02 - 0.02 * 0.01 * 0.01 - 4 * polygonArea(0.001, 12) * 0.006;
+  EXPECT_NEAR(mesh::checkMesh(m).signed_volume_m3, expect, 1e-14);
+
+  const TriMesh s = mesh::makeSphere(0.02, 24, 12);  // symmetric about z = 0
+  const TriMesh lower = mesh::clipToHalfSpace(s, Vec3::Zero(), Vec3::UnitZ());
+  expectWatertight(lower, "clipped sphere");
+  EXPECT_NEAR(mesh::checkMesh(lower).signed_volume_m3, 0.5 * mesh::checkMesh(s).signed_volume_m3,
+              1e-15);
+  EXPECT_LE(lower.V.col(2).maxCoeff(), 1e-15);
+}
+
+TEST(MeshBoolean, RejectsOpenOrInwardOperands) {
+  TriMesh open = mesh::makeBox(Vec3(0.01, 0.01, 0.01));
+  open.F.conservativeResize(open.F.rows() - 1, 3);
+  try {
+    mesh::meshUnion(open, mesh::makeBox(Vec3(0.01, 0.01, 0.01)));
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kBadInput);
+    EXPECT_NE(std::string(e.what()).find("closed"), std::string::npos) << e.what();
+  }
+  TriMesh inward = mesh::makeBox(Vec3(0.01, 0.01, 0.01));
+  inward.F.col(1).swap(inward.F.col(2));
+  EXPECT_THROW(mesh::meshDifference(mesh::makeBox(Vec3(0.02, 0.02, 0.02)), inward), Error);
+  EXPECT_FALSE(mesh::selfIntersects(mesh::makeSphere(0.01, 12, 6)));
+  EXPECT_TRUE(mesh::selfIntersects(mesh::concatenateMeshes(
+      mesh::makeBox(Vec3(0.02, 0.02, 0.02)),
+      mesh::makeBox(Vec3(0.02, 0.02, 0.02), rotated(Vec3(0.005, 0, 0), 0.3, Vec3::UnitZ())))));
+}
+
+TEST(WindingNumber, OneInsideZeroOutsideTwoInNestedShells) {
+  const TriMesh s = mesh::makeSphere(0.02, 16, 8);
+  EXPECT_NEAR(mesh::windingNumber(s, Vec3(0.001, 0.002, -0.003)), 1.0, 1e-9);
+  EXPECT_NEAR(mesh::windingNumber(s, Vec3(0.03, 0.0, 0.0)), 0.0, 1e-9);
+  const TriMesh two = mesh::concatenateMeshes(s, mesh::makeBox(Vec3(0.01, 0.01, 0.01)));
+  EXPECT_NEAR(mesh::windingNumber(two, Vec3::Zero()), 2.0, 1e-9);
+  EXPECT_TRUE(mesh::insideMesh(s, Vec3::Zero()));
+  EXPECT_FALSE(mesh::insideMesh(s, Vec3(0, 0, 0.05)));
+}
