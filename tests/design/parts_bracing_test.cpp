@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <numbers>
 
 #include "core/error.h"
 #include "design/glue_vertices.h"
@@ -31,14 +32,16 @@ double seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// Points just inside a closed mesh: face centroids moved 0.05 mm against the face normal.
-std::vector<Vec3> pointsJustInside(const TriMesh& m, int stride) {
+/// Points just inside a closed mesh: face centroids moved push_m against the face normal.
+/// The beetle's units have razor-thin flanges (< 2 um) where a clearance plane grazes the
+/// skin, so the push is 0.1 um (still far above the 1e-10 m sliver clean-up).
+std::vector<Vec3> pointsJustInside(const TriMesh& m, int stride, double push_m) {
   std::vector<Vec3> pts;
   for (int f = 0; f < m.numFaces(); f += stride) {
     const Vec3 a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
     const Vec3 n = (b - a).cross(c - a);
     if (n.norm() < 1e-12) continue;  // slivers: the centroid shift is ill-defined
-    pts.push_back((a + b + c) / 3 - 5e-5 * n.normalized());
+    pts.push_back((a + b + c) / 3 - push_m * n.normalized());
   }
   return pts;
 }
@@ -51,7 +54,7 @@ void checkUnit(const design::BracingUnit& u, const design::LinkPart& part, const
   const mesh::MeshReport rep = mesh::checkMesh(u.mesh_W);
   EXPECT_TRUE(rep.watertight()) << u.link_name << ": " << ::testing::PrintToString(rep.problems());
   int outside_skin = 0, in_link = 0, n = 0;
-  for (const Vec3& p : pointsJustInside(u.mesh_W, 7)) {
+  for (const Vec3& p : pointsJustInside(u.mesh_W, 7, 1e-7)) {
     ++n;
     outside_skin += !mesh::insideMesh(inner, p);
     in_link += mesh::insideMesh(part.mesh_W, p);
@@ -75,11 +78,12 @@ TEST(PartsBracing, CapsuleSkinAroundAFoot) {
   // 24.7 mm); glue points: its vertices in the band.
   const TriMesh inner =
       mesh::makeCapsule(0.03, l.length_m, 40, 8, mesh::frameWithZAxis(l.midW(), l.direction_W));
+  // Glue points: midpoints of every 4th side edge of the capsule (on its surface, t = 0.5).
   std::vector<Vec3> glue;
-  for (int v = 0; v < inner.numVertices(); v += 3) {
-    double t = 0;
-    design::linkSegmentDistance(l, inner.V.row(v).transpose(), &t);
-    if (t > 0.35 && t < 0.65) glue.push_back(inner.V.row(v).transpose());
+  const mesh::Frame fr = mesh::frameWithZAxis(l.midW(), l.direction_W);
+  for (int i = 0; i < 40; i += 4) {
+    const double th = 2 * std::numbers::pi * i / 40;
+    glue.push_back(fr.apply(Vec3(0.03 * std::cos(th), 0.03 * std::sin(th), 0)));
   }
   ASSERT_GE(glue.size(), 3u);
   design::BracingOptions o;
