@@ -5,9 +5,12 @@
 #include <cstdlib>
 #include <map>
 #include <numbers>
+#include <tuple>
 
 #include "core/build_config.h"
 #include "core/error.h"
+#include "design/skeletal_line.h"
+#include "design/template_embedding.h"
 #include "io/config.h"
 #include "io/mesh_io.h"
 #include "mesh/mesh_check.h"
@@ -19,49 +22,6 @@ using io::ConfigSection;
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-struct TemplateLegLink {
-  std::string name, joint;
-  Vec3 axis, direction;
-};
-struct Template {
-  std::string name, title;
-  int spine_joints = 0, tail_joints = 0, neck_joints = 0;
-  Vec3 spine_axis = Vec3::UnitZ(), tail_axis = Vec3::UnitZ(), neck_axis = Vec3::UnitZ();
-  std::vector<TemplateLegLink> leg;
-};
-
-Template loadTemplate(const fs::path& file) {
-  const io::ConfigDoc doc = io::loadToml(file);
-  const ConfigSection root(doc);
-  const ConfigSection t = root.section("template");
-  Template out;
-  out.name = t.string("name");
-  out.title = t.string("title");
-  out.spine_joints = t.integer("spine_joints", 0, 4);
-  out.tail_joints = t.integer("tail_joints", 0, 8);
-  out.neck_joints = t.integer("neck_joints", 0, 1);
-  out.spine_axis = t.vec3("spine_axis", -1, 1, Vec3::UnitZ()).normalized();
-  out.tail_axis = t.vec3("tail_axis", -1, 1, Vec3::UnitZ()).normalized();
-  out.neck_axis = t.vec3("neck_axis", -1, 1, Vec3::UnitZ()).normalized();
-  for (const ConfigSection& l : t.tables("leg_link")) {
-    TemplateLegLink ll;
-    ll.name = l.string("name");
-    ll.joint = l.string("joint");
-    ll.axis = l.vec3("axis", -1, 1);
-    ll.direction = l.vec3("direction", -1, 1);
-    if (ll.axis.norm() < 1e-9) l.fail("axis", "must be a non-zero vector");
-    if (ll.direction.norm() < 1e-9) l.fail("direction", "must be a non-zero vector");
-    ll.axis.normalize();
-    ll.direction.normalize();
-    l.finish();
-    out.leg.push_back(ll);
-  }
-  if (out.leg.empty()) t.fail("leg_link", "a template needs at least one leg link");
-  t.finish();
-  root.finish();
-  return out;
-}
 
 /// Mirror for right legs: positions and polar vectors (x, -y, z); axial vectors (-x, y, -z).
 Vec3 mirrorPoint(const Vec3& p) { return Vec3(p.x(), -p.y(), p.z()); }
@@ -106,7 +66,108 @@ Vec3 limitsDeg(const ConfigSection& lim, const std::string& key) {
   return Vec3(v[0] * kDeg, v[1] * kDeg, 0);
 }
 
+/// Per-leg-link numbers of a [skeleton] key, one per template leg link.
+std::vector<double> legNumbers(const ConfigSection& sk, const std::string& key, double lo,
+                               double hi, const SkeletonTemplate& tpl) {
+  const auto v = sk.numbers(key, lo, hi);
+  if (v.size() != tpl.leg.size())
+    sk.fail(key, "template '" + tpl.name + "' has " + std::to_string(tpl.leg.size()) +
+                     " leg links, got " + std::to_string(v.size()) + " numbers");
+  return v;
+}
+
+/// Leg link directions (x, y, z per link) of a [skeleton] key; the template's if absent.
+std::vector<Vec3> legDirections(const ConfigSection& sk, const std::string& key,
+                                const SkeletonTemplate& tpl) {
+  std::vector<Vec3> out;
+  if (!sk.has(key)) {
+    for (const auto& l : tpl.leg) out.push_back(l.direction);
+    return out;
+  }
+  const auto d = sk.numbers(key, -1, 1);
+  if (d.size() != 3 * tpl.leg.size())
+    sk.fail(key,
+            "expected " + std::to_string(3 * tpl.leg.size()) + " numbers (x, y, z per leg link)");
+  for (size_t i = 0; i < tpl.leg.size(); ++i) {
+    Vec3 v(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
+    if (v.norm() < 1e-9) sk.fail(key, "leg link " + std::to_string(i) + " has a zero direction");
+    out.push_back(v.normalized());
+  }
+  return out;
+}
+
+Vec3 axisVector(const std::string& a) {
+  Vec3 v = Vec3::Zero();
+  v[a[1] - 'x'] = a[0] == '-' ? -1.0 : 1.0;
+  return v;
+}
+
+/// Reads the body mesh in metres in the world frame. With up_axis/forward_axis given the
+/// mesh is rotated (forward -> +x, up -> +z, y = z x x), scaled (length_m along x, or
+/// scale), centred on its bounding box in x and y and dropped onto z = 0; otherwise it is
+/// only scaled (built-in bodies are stored in the world frame). This minimal placement is
+/// the stand-in for mesh_frame's intake (toWorldFrame), which will replace it here.
+TriMesh placeBodyMesh(BodySpec& body) {
+  TriMesh m = io::readMesh(body.mesh, 1.0);
+  const bool place = body.up_axis.has_value();
+  if (place) {
+    const Vec3 f = axisVector(*body.forward_axis), u = axisVector(*body.up_axis);
+    Mat3 R;
+    R.row(0) = f.transpose();
+    R.row(1) = u.cross(f).transpose();
+    R.row(2) = u.transpose();
+    m.V = (m.V * R.transpose()).eval();
+  }
+  if (body.length_m) {
+    const double ext = m.V.col(0).maxCoeff() - m.V.col(0).minCoeff();
+    if (ext <= 0) throwBadInput("mesh '" + body.mesh.string() + "' has zero extent along x");
+    body.scale = *body.length_m / ext;
+  }
+  m.V *= body.scale;
+  body.offset_m = Vec3::Zero();
+  if (place) {
+    body.offset_m =
+        Vec3(-0.5 * (m.V.col(0).maxCoeff() + m.V.col(0).minCoeff()),
+             -0.5 * (m.V.col(1).maxCoeff() + m.V.col(1).minCoeff()), -m.V.col(2).minCoeff());
+    m.V.rowwise() += body.offset_m.transpose();
+  }
+  return m;
+}
+
 }  // namespace
+
+SkeletonTemplate loadSkeletonTemplate(const fs::path& file) {
+  const io::ConfigDoc doc = io::loadToml(file);
+  const ConfigSection root(doc);
+  const ConfigSection t = root.section("template");
+  SkeletonTemplate out;
+  out.name = t.string("name");
+  out.title = t.string("title");
+  out.spine_joints = t.integer("spine_joints", 0, 4);
+  out.tail_joints = t.integer("tail_joints", 0, 8);
+  out.neck_joints = t.integer("neck_joints", 0, 1);
+  out.spine_axis = t.vec3("spine_axis", -1, 1, Vec3::UnitZ()).normalized();
+  out.tail_axis = t.vec3("tail_axis", -1, 1, Vec3::UnitZ()).normalized();
+  out.neck_axis = t.vec3("neck_axis", -1, 1, Vec3::UnitZ()).normalized();
+  for (const ConfigSection& l : t.tables("leg_link")) {
+    TemplateLegLink ll;
+    ll.name = l.string("name");
+    ll.joint = l.string("joint");
+    ll.axis = l.vec3("axis", -1, 1);
+    ll.direction = l.vec3("direction", -1, 1);
+    ll.relative_length = l.number("relative_length", 1e-3, 1e3, 1.0);
+    if (ll.axis.norm() < 1e-9) l.fail("axis", "must be a non-zero vector");
+    if (ll.direction.norm() < 1e-9) l.fail("direction", "must be a non-zero vector");
+    ll.axis.normalize();
+    ll.direction.normalize();
+    l.finish();
+    out.leg.push_back(ll);
+  }
+  if (out.leg.empty()) t.fail("leg_link", "a template needs at least one leg link");
+  t.finish();
+  root.finish();
+  return out;
+}
 
 int RobotSpec::numMotorJoints() const {
   int n = 0;
@@ -171,6 +232,14 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
               "give either 'scale' (m per mesh unit) or 'length_m' (body length), not both");
   r.body.scale = body.number("scale", 1e-6, 1e6, 1.0);
   if (body.has("length_m")) r.body.length_m = body.number("length_m", 0.01, 10.0);
+  const std::vector<std::string> axes = {"+x", "-x", "+y", "-y", "+z", "-z"};
+  if (body.has("up_axis")) r.body.up_axis = body.choice("up_axis", axes);
+  if (body.has("forward_axis")) r.body.forward_axis = body.choice("forward_axis", axes);
+  if (r.body.up_axis.has_value() != r.body.forward_axis.has_value())
+    body.fail(r.body.up_axis ? "up_axis" : "forward_axis",
+              "give both 'up_axis' and 'forward_axis' (or neither)");
+  if (r.body.up_axis && (*r.body.up_axis)[1] == (*r.body.forward_axis)[1])
+    body.fail("forward_axis", "must differ from up_axis");
   body.finish();
 
   // ---- motor ----
@@ -216,41 +285,78 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
   const fs::path tfile = dataDir() / "robots" / "templates" / (tname + ".toml");
   if (!fs::exists(tfile))
     sk.fail("template", "no template '" + tname + "' (expected file '" + tfile.string() + "')");
-  const Template tpl = loadTemplate(tfile);
+  const SkeletonTemplate tpl = loadSkeletonTemplate(tfile);
   r.template_name = tpl.name;
   r.template_title = tpl.title;
 
-  const Vec3 torso = sk.vec3("torso_size_m", 0.01, 5.0);  // length, width, height
-  const Vec3 front_hip = sk.vec3("front_hip_m", -5, 5);
-  const Vec3 rear_hip = sk.vec3("rear_hip_m", -5, 5);
-  if (front_hip.y() <= 0 || rear_hip.y() <= 0)
-    sk.fail(front_hip.y() <= 0 ? "front_hip_m" : "rear_hip_m",
-            "the left hip needs y > 0 (right legs are mirrored)");
-  const auto lengths = sk.numbers("leg_link_lengths_m", 0.005, 5.0);
-  const auto widths = sk.numbers("leg_link_widths_m", 0.002, 1.0);
-  if (lengths.size() != tpl.leg.size())
-    sk.fail("leg_link_lengths_m", "template '" + tname + "' has " + std::to_string(tpl.leg.size()) +
-                                      " leg links, got " + std::to_string(lengths.size()) +
-                                      " lengths");
-  if (widths.size() != tpl.leg.size())
-    sk.fail("leg_link_widths_m", "template '" + tname + "' has " + std::to_string(tpl.leg.size()) +
-                                     " leg links, got " + std::to_string(widths.size()) +
-                                     " widths");
-  std::vector<Vec3> directions;
-  if (sk.has("leg_link_directions")) {
-    const auto d = sk.numbers("leg_link_directions", -1, 1);
-    if (d.size() != 3 * tpl.leg.size())
-      sk.fail("leg_link_directions",
-              "expected " + std::to_string(3 * tpl.leg.size()) + " numbers (x, y, z per leg link)");
-    for (size_t i = 0; i < tpl.leg.size(); ++i) {
-      Vec3 v(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
-      if (v.norm() < 1e-9)
-        sk.fail("leg_link_directions", "leg link " + std::to_string(i) + " has a zero direction");
-      directions.push_back(v.normalized());
-    }
-  } else {
-    for (const auto& l : tpl.leg) directions.push_back(l.direction);
+  // Hand-written parameters, or embedded along the body's skeletal line.
+  const bool embed =
+      sk.has("embed") ? sk.choice("embed", {"auto", "none"}) == "auto" : !sk.has("torso_size_m");
+  std::optional<TriMesh> placed;
+  std::optional<EmbeddedSkeleton> emb;
+  if (embed) {
+    placed = placeBodyMesh(r.body);
+    const ConfigSection e = sk.section("embed_options", true);
+    SkeletalLineOptions lo;
+    lo.remesh_faces = e.integer("remesh_faces", 1000, 200000, lo.remesh_faces);
+    EmbeddingOptions eo;
+    eo.skin_thickness_m = r.skin.thickness_m;
+    eo.foot_thickness_m = r.skin.foot_thickness_m;
+    eo.clearance_m = e.number("clearance_m", 0.0, 0.05, eo.clearance_m);
+    eo.default_max_width_m = std::max(r.motor.size_m.x(), r.motor.size_m.z()) + 0.004;
+    if (sk.has("leg_link_widths_m"))
+      eo.max_leg_link_widths_m = legNumbers(sk, "leg_link_widths_m", 0.002, 1.0, tpl);
+    if (e.has("front_left_hip_m")) eo.front_left_hip_W = e.vec3("front_left_hip_m", -10, 10);
+    if (e.has("rear_left_hip_m")) eo.rear_left_hip_W = e.vec3("rear_left_hip_m", -10, 10);
+    e.finish();
+    const SkeletalLine line = extractSkeletalLine(*placed, lo);
+    emb = embedTemplate(tpl, *placed, line, eo);
+    // The skeleton's torso centre is at x = y = 0: move the body under it.
+    const Vec3 shift(-emb->p_WTorso.x(), -emb->p_WTorso.y(), 0.0);
+    placed->V.rowwise() += shift.transpose();
+    r.body.offset_m += shift;
+    r.embedding = EmbeddingReport{line.timings, emb->embedding_s, line.remeshed_faces, emb->notes};
   }
+  struct LegParams {
+    Vec3 hip;
+    std::vector<double> lengths, widths;
+    std::vector<Vec3> directions;
+  };
+  LegParams front, rear;
+  Vec3 torso;
+  if (emb) {
+    torso = emb->torso_size_m;
+    front = {emb->front.hip_m, emb->front.lengths_m, emb->front.widths_m, emb->front.directions};
+    rear = {emb->rear.hip_m, emb->rear.lengths_m, emb->rear.widths_m, emb->rear.directions};
+  } else {
+    torso = sk.vec3("torso_size_m", 0.01, 5.0);  // length, width, height
+    front.hip = sk.vec3("front_hip_m", -5, 5);
+    rear.hip = sk.vec3("rear_hip_m", -5, 5);
+    auto perLeg = [&](const std::string& key, double lo, double hi) {
+      const auto shared = sk.has(key) ? legNumbers(sk, key, lo, hi, tpl) : std::vector<double>{};
+      auto get = [&](const std::string& k) {
+        if (sk.has(k)) return legNumbers(sk, k, lo, hi, tpl);
+        if (shared.empty())
+          sk.fail(key, "required (or give 'front_" + key + "' and 'rear_" + key + "')");
+        return shared;
+      };
+      return std::pair{get("front_" + key), get("rear_" + key)};
+    };
+    std::tie(front.lengths, rear.lengths) = perLeg("leg_link_lengths_m", 0.005, 5.0);
+    std::tie(front.widths, rear.widths) = perLeg("leg_link_widths_m", 0.002, 1.0);
+    const auto shared_dirs = legDirections(sk, "leg_link_directions", tpl);
+    front.directions = sk.has("front_leg_link_directions")
+                           ? legDirections(sk, "front_leg_link_directions", tpl)
+                           : shared_dirs;
+    rear.directions = sk.has("rear_leg_link_directions")
+                          ? legDirections(sk, "rear_leg_link_directions", tpl)
+                          : shared_dirs;
+  }
+  if (front.hip.y() <= 0 || rear.hip.y() <= 0)
+    sk.fail(
+        front.hip.y() <= 0 ? "front_hip_m" : "rear_hip_m",
+        std::string("the left hip needs y > 0 (right legs are mirrored)") +
+            (emb ? "; the embedding put it at y <= 0: give [skeleton.embed_options] hips" : ""));
 
   const ConfigSection lim = sk.section("joint_limits_deg");
   std::map<std::string, Vec3> limits;
@@ -297,10 +403,11 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
 
   const char* legs[4] = {"front_left", "front_right", "rear_left", "rear_right"};
   for (int leg = 0; leg < 4; ++leg) {
-    const bool front = leg < 2, right = leg % 2 == 1;
-    Vec3 p = front ? front_hip : rear_hip;
+    const bool is_front = leg < 2, right = leg % 2 == 1;
+    const LegParams& lp = is_front ? front : rear;
+    Vec3 p = lp.hip;
     if (right) p = mirrorPoint(p);
-    int parent = front ? torso_front : torso_rear;
+    int parent = is_front ? torso_front : torso_rear;
     for (size_t k = 0; k < tpl.leg.size(); ++k) {
       SkeletonLink l;
       l.name = std::string(legs[leg]) + "_" + tpl.leg[k].name;
@@ -312,9 +419,9 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
       l.joint_name = std::string(legs[leg]) + "_" + tpl.leg[k].joint;
       l.p_WJ = p;
       l.axis_W = right ? mirrorAxis(tpl.leg[k].axis) : tpl.leg[k].axis;
-      l.direction_W = right ? mirrorPoint(directions[k]) : directions[k];
-      l.length_m = lengths[k];
-      l.width_m = widths[k];
+      l.direction_W = right ? mirrorPoint(lp.directions[k]) : lp.directions[k];
+      l.length_m = lp.lengths[k];
+      l.width_m = lp.widths[k];
       l.motor = true;
       l.lower_rad = limits[l.joint_kind][0];
       l.upper_rad = limits[l.joint_kind][1];
@@ -325,15 +432,26 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
 
   auto chain = [&](const std::string& kind, const std::string& base, int joints, int parent,
                    const Vec3& axis, const std::string& prefix) {
-    const ConfigSection c = sk.section(kind);
-    Vec3 p = c.vec3("root_m", -5, 5);
-    const Vec3 dir = c.vec3("direction", -1, 1).normalized();
-    const auto len = c.numbers("link_lengths_m", 0.005, 5.0);
-    const auto wid = c.numbers("link_widths_m", 0.002, 1.0);
-    if (static_cast<int>(len.size()) != joints || static_cast<int>(wid.size()) != joints)
-      c.fail("link_lengths_m", "template '" + tname + "' has " + std::to_string(joints) + " " +
-                                   kind + " joints: give that many lengths and widths");
-    c.finish();
+    Vec3 p, dir;
+    std::vector<double> len, wid;
+    std::optional<EmbeddedChain> ec;
+    if (emb) ec = kind == "tail" ? emb->tail : emb->neck;
+    if (ec) {
+      p = ec->root_m;
+      dir = ec->direction;
+      len = ec->lengths_m;
+      wid = ec->widths_m;
+    } else {
+      const ConfigSection c = sk.section(kind);
+      p = c.vec3("root_m", -5, 5);
+      dir = c.vec3("direction", -1, 1).normalized();
+      len = c.numbers("link_lengths_m", 0.005, 5.0);
+      wid = c.numbers("link_widths_m", 0.002, 1.0);
+      if (static_cast<int>(len.size()) != joints || static_cast<int>(wid.size()) != joints)
+        c.fail("link_lengths_m", "template '" + tname + "' has " + std::to_string(joints) + " " +
+                                     kind + " joints: give that many lengths and widths");
+      c.finish();
+    }
     for (int s = 0; s < joints; ++s) {
       SkeletonLink l;
       l.name = joints == 1 ? base : base + "_" + std::to_string(s + 1);
@@ -371,13 +489,7 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
 
   // ---- body mesh and skin estimate ----
   if (load_mesh) {
-    TriMesh m = io::readMesh(r.body.mesh, 1.0);
-    if (r.body.length_m) {
-      const double ext = m.V.col(0).maxCoeff() - m.V.col(0).minCoeff();
-      if (ext <= 0) throwBadInput("mesh '" + r.body.mesh.string() + "' has zero extent along x");
-      r.body.scale = *r.body.length_m / ext;
-    }
-    m.V *= r.body.scale;
+    TriMesh m = placed ? std::move(*placed) : placeBodyMesh(r.body);
     const mesh::MeshReport rep = mesh::checkMesh(m);
     r.skin_area_m2 = rep.area_m2;
     double vol = 0;

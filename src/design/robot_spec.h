@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "core/types.h"
+#include "design/skeletal_line.h"
+#include "design/skeleton_template.h"
 #include "mesh/tri_mesh.h"
 #include "physics/multibody/model.h"
 
@@ -82,6 +84,20 @@ struct BodySpec {
   std::optional<double> length_m;  ///< declared body length (x extent) when scale is derived
   std::optional<std::filesystem::path> shape;  ///< implicit shape the mesh was generated from
   std::optional<Vec3> declared_size_m;         ///< overall size l x w x h the shape should have
+  /// Mesh axes pointing up and forward ("+y", "-x", ...): when given, the mesh is rotated,
+  /// centred in x and y and dropped onto z = 0 (third-party meshes).
+  std::optional<std::string> up_axis, forward_axis;
+  /// Translation applied to the scaled (and rotated) mesh (m): the placement's centring
+  /// and ground drop, and the embedding's move of the torso centre to x = y = 0.
+  Vec3 offset_m = Vec3::Zero();
+};
+
+/// What the skeleton embedding did (robots with `[skeleton] embed = "auto"`).
+struct EmbeddingReport {
+  SkeletalLineTimings line_timings;
+  double embedding_s = 0;
+  int remeshed_faces = 0;
+  std::vector<std::string> notes;  ///< e.g. links narrowed below the motor width
 };
 
 struct RobotSpec {
@@ -99,6 +115,7 @@ struct RobotSpec {
   double skin_mass_estimate_kg = 0;  ///< area x thickness x density until the design stage
   double foot_zone_height_m = 0;     ///< below this height the skin is foot_thickness_m thick
   std::vector<SkeletonLink> links;   ///< parents before children; links[0] is the torso
+  std::optional<EmbeddingReport> embedding;  ///< set when the skeleton was embedded
 
   [[nodiscard]] int numMotorJoints() const;
   [[nodiscard]] int linkIndex(const std::string& name) const;  ///< -1 if absent
@@ -106,6 +123,13 @@ struct RobotSpec {
 };
 
 /// Loads and validates robot.toml (and its template). Errors name the file, line and key.
+/// Skeleton parameters: hand-written in [skeleton] (torso_size_m, front_hip_m, rear_hip_m,
+/// leg_link_lengths_m / _widths_m / _directions, each optionally per front_/rear_ pair,
+/// [skeleton.tail], [skeleton.neck]), or, with `embed = "auto"` or without torso_size_m,
+/// from embedTemplate on the body's skeletal line (options in [skeleton.embed_options]:
+/// remesh_faces, clearance_m, front_left_hip_m / rear_left_hip_m overrides in the world
+/// frame; leg_link_widths_m then caps the widths). The body then moves so the torso centre
+/// is at x = y = 0 (BodySpec::offset_m); embedding reads the mesh even if !load_mesh.
 /// Link masses: printed part (resin density x infill x link box volume) and servos are
 /// computed; the balance to `mass.total_kg` after the skin estimate (body area x
 /// thickness x density) is the payload (controller board, battery) carried in the torso.
