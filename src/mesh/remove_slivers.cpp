@@ -81,12 +81,13 @@ TriMesh removeSlivers(const TriMesh& m, double tol, SliverReport* report) {
         edge_face[{faces[h][k], faces[h][(k + 1) % 3]}] = static_cast<int>(h);
     ++rep.flipped_edges;
   }
-  // 3. Compact.
+  // 3. Compact, keeping the vertex order.
   std::vector<int> id(static_cast<size_t>(nv), -1);
-  int n = 0;
   for (const auto& t : faces)
-    for (int v : t)
-      if (id[static_cast<size_t>(v)] < 0) id[static_cast<size_t>(v)] = n++;
+    for (int v : t) id[static_cast<size_t>(v)] = 0;
+  int n = 0;
+  for (int& i : id)
+    if (i == 0) i = n++;
   TriMesh r;
   r.V.resize(n, 3);
   for (int v = 0; v < nv; ++v)

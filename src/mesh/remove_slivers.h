@@ -14,7 +14,8 @@ struct SliverReport {
 
 /// Collapses edges shorter than tol_m (> 0; merging their end vertices, dropping faces that
 /// lose a vertex) and flips the longest edge of every face whose height over it is below
-/// tol_m (when the flip keeps the mesh manifold); unreferenced vertices are removed.
+/// tol_m (when the flip keeps the mesh manifold); unreferenced vertices are removed, the
+/// others keep their order.
 /// Keeps orientation. Meant for tolerances far below any feature size (e.g. 1e-9 of the
 /// bounding box diagonal); a closed manifold mesh with isolated slivers stays closed manifold.
 TriMesh removeSlivers(const TriMesh& mesh, double tol_m, SliverReport* report = nullptr);
