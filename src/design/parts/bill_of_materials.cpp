@@ -59,8 +59,12 @@ BillOfMaterials buildBillOfMaterials(const RobotSpec& robot, const std::vector<L
     bom.printed_volume_m3 += b.volume_m3;
     bom.printed_mass_kg += b.volume_m3 * rho_brace;
   }
+  std::string screw_name = o.screw_name;
+  for (const LinkPart& p : parts)
+    if (screw_name.empty() && !p.holes.empty())
+      screw_name = "self-tapping screw, " + num(p.holes[0].diameter_m * 1e3, "%.1f") + " mm pilot";
   if (screws > 0)
-    bom.rows.push_back({o.screw_name, screws, mass.screw_mass_kg, 0.0, "steel", "servo mounts"});
+    bom.rows.push_back({screw_name, screws, mass.screw_mass_kg, 0.0, "steel", "servo mounts"});
   if (o.skin_volume_m3 > 0)
     bom.rows.push_back({"skin", 1, o.skin_volume_m3 * o.skin_density_kg_m3, o.skin_volume_m3,
                         "silicone rubber",

@@ -34,7 +34,8 @@ struct BillOfMaterials {
 struct BomOptions {
   double skin_volume_m3 = 0;           ///< molded skin volume (m³, >= 0; e.g. the tet mesh volume)
   double skin_density_kg_m3 = 1100.0;  ///< (kg/m³, > 0)
-  std::string screw_name = "M3 x 10 self-tapping screw";
+  /// Screw row name; empty: "self-tapping screw, <d> mm pilot" from the parts' pilot holes.
+  std::string screw_name;
 };
 
 /// Rows in this order: servos (one row per model, count = bays), printed links (one per
