@@ -33,8 +33,6 @@ double seconds(std::chrono::steady_clock::time_point t0) {
 }
 
 /// Points just inside a closed mesh: face centroids moved push_m against the face normal.
-/// The beetle's units have razor-thin flanges (< 2 um) where a clearance plane grazes the
-/// skin, so the push is 0.1 um (still far above the 1e-10 m sliver clean-up).
 std::vector<Vec3> pointsJustInside(const TriMesh& m, int stride, double push_m) {
   std::vector<Vec3> pts;
   for (int f = 0; f < m.numFaces(); f += stride) {
@@ -53,14 +51,22 @@ void checkUnit(const design::BracingUnit& u, const design::LinkPart& part, const
   ASSERT_GT(u.mesh_W.numFaces(), 0) << u.link_name;
   const mesh::MeshReport rep = mesh::checkMesh(u.mesh_W);
   EXPECT_TRUE(rep.watertight()) << u.link_name << ": " << ::testing::PrintToString(rep.problems());
-  int outside_skin = 0, in_link = 0, n = 0;
-  for (const Vec3& p : pointsJustInside(u.mesh_W, 7, 1e-7)) {
+  // Unit ⊂ skin solid and unit ∩ link = ∅, on points just inside the unit's faces. Where the
+  // unit is a flange thinner than the push the point is not inside the unit itself: such
+  // points test nothing and are skipped (they must stay rare).
+  int outside_skin = 0, in_link = 0, n = 0, skipped = 0;
+  for (const Vec3& p : pointsJustInside(u.mesh_W, 7, 1e-6)) {
+    if (!mesh::insideMesh(u.mesh_W, p)) {
+      ++skipped;
+      continue;
+    }
     ++n;
     outside_skin += !mesh::insideMesh(inner, p);
     in_link += mesh::insideMesh(part.mesh_W, p);
   }
   EXPECT_EQ(outside_skin, 0) << u.link_name << " of " << n << " samples";
   EXPECT_EQ(in_link, 0) << u.link_name << " of " << n << " samples";
+  EXPECT_LT(skipped, 0.05 * (n + skipped)) << u.link_name;
   for (const Vec3& g : glue)
     EXPECT_LT(skin_test::distanceToMesh(g, u.mesh_W), tol_m)
         << u.link_name << " glue at " << g.transpose();
@@ -127,6 +133,8 @@ TEST(PartsBracing, BeetlePartsBracingMassAndBillOfMaterials) {
   const design::RobotSpec& robot = b.robot;
   const TriMesh inner = design::skinInnerSolid(b.shell);
   ASSERT_TRUE(mesh::checkMesh(inner).watertight());
+  std::printf("skin inner surface: %d vertices, sum of coordinates %.17g\n", inner.numVertices(),
+              inner.V.sum());
 
   const auto t0 = std::chrono::steady_clock::now();
   const design::LinkPartOptions po;
@@ -160,8 +168,8 @@ TEST(PartsBracing, BeetlePartsBracingMassAndBillOfMaterials) {
       on_unit.push_back(g);
     }
     checkUnit(u, parts[i], inner, on_unit, 1e-6);
-    std::printf("  %-24s glue %2zu (%d at the beam)\n", u.link_name.c_str(), glue_pts[i].size(),
-                on_link);
+    std::printf("  %-24s glue %2zu (%d at the beam), %d faces, %d holes\n", u.link_name.c_str(),
+                glue_pts[i].size(), on_link, u.mesh_W.numFaces(), u.holes_drilled);
   }
 
   // Masses: computed from the parts vs the box estimate of loadRobot.
