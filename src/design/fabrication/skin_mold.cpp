@@ -1,0 +1,377 @@
+#include "design/fabrication/skin_mold.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "design/fabrication/mold_booleans.h"
+
+namespace skinbot::design::fabrication {
+namespace {
+
+/// Triangle soup builder over a shared vertex list.
+struct MeshBuilder {
+  std::vector<Vec3> V;
+  std::vector<std::array<int, 3>> F;
+  int add(const Vec3& p) {
+    V.push_back(p);
+    return static_cast<int>(V.size()) - 1;
+  }
+  /// Keeps only referenced vertices.
+  TriMesh build() const {
+    std::vector<int> map(V.size(), -1);
+    int k = 0;
+    for (const auto& f : F)
+      for (const int v : f)
+        if (map[static_cast<size_t>(v)] < 0) map[static_cast<size_t>(v)] = k++;
+    TriMesh m;
+    m.V.resize(k, 3);
+    for (size_t v = 0; v < V.size(); ++v)
+      if (map[v] >= 0) m.V.row(map[v]) = V[v].transpose();
+    m.F.resize(static_cast<Eigen::Index>(F.size()), 3);
+    for (size_t f = 0; f < F.size(); ++f)
+      for (int c = 0; c < 3; ++c)
+        m.F(static_cast<Eigen::Index>(f), c) = map[static_cast<size_t>(F[f][static_cast<size_t>(c)])];
+    return m;
+  }
+};
+
+TriMesh boxMesh(const Vec3& lo, const Vec3& hi) {
+  MeshBuilder b;
+  for (int k = 0; k < 8; ++k)
+    b.add(Vec3(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z()));
+  b.F = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+         {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return b.build();
+}
+
+/// Closed n-gon prism around the segment a-b.
+void addCylinder(MeshBuilder& b, const Vec3& a, const Vec3& c, double r, int n) {
+  const Vec3 axis = (c - a).normalized();
+  const Vec3 u = axis.unitOrthogonal(), w = axis.cross(u);
+  const int ca = b.add(a), cc = b.add(c);
+  std::vector<int> ra, rc;
+  for (int k = 0; k < n; ++k) {
+    const double t = 2 * std::numbers::pi * k / n;
+    const Vec3 d = r * (std::cos(t) * u + std::sin(t) * w);
+    ra.push_back(b.add(a + d));
+    rc.push_back(b.add(c + d));
+  }
+  for (int k = 0; k < n; ++k) {
+    const int k1 = (k + 1) % n;
+    const size_t i = static_cast<size_t>(k), j = static_cast<size_t>(k1);
+    b.F.push_back({ca, ra[j], ra[i]});
+    b.F.push_back({cc, rc[i], rc[j]});
+    b.F.push_back({ra[i], ra[j], rc[j]});
+    b.F.push_back({ra[i], rc[j], rc[i]});
+  }
+}
+
+/// UV sphere with an odd number of latitude bands (no ring on the equator).
+void addSphere(MeshBuilder& b, const Vec3& c, double r, int nlat = 9, int nlon = 16) {
+  const int north = b.add(c + Vec3(0, 0, r)), south = b.add(c - Vec3(0, 0, r));
+  std::vector<std::vector<int>> ring;
+  for (int i = 1; i < nlat; ++i) {
+    const double th = std::numbers::pi * i / nlat;
+    std::vector<int> row;
+    for (int j = 0; j < nlon; ++j) {
+      const double ph = 2 * std::numbers::pi * j / nlon;
+      row.push_back(b.add(
+          c + r * Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th))));
+    }
+    ring.push_back(row);
+  }
+  for (int j = 0; j < nlon; ++j) {
+    const size_t a = static_cast<size_t>(j), n = static_cast<size_t>((j + 1) % nlon);
+    b.F.push_back({north, ring.front()[a], ring.front()[n]});
+    b.F.push_back({south, ring.back()[n], ring.back()[a]});
+    for (size_t i = 0; i + 1 < ring.size(); ++i) {
+      b.F.push_back({ring[i][a], ring[i + 1][a], ring[i + 1][n]});
+      b.F.push_back({ring[i][a], ring[i + 1][n], ring[i][n]});
+    }
+  }
+}
+
+double signedVolume(const TriMesh& m) {
+  double v = 0;
+  for (int f = 0; f < m.numFaces(); ++f) {
+    const Vec3 a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+    v += a.dot(b.cross(c)) / 6.0;
+  }
+  return v;
+}
+
+Vec3 volumeCentroid(const TriMesh& m) {
+  Vec3 s = Vec3::Zero();
+  double vol = 0;
+  for (int f = 0; f < m.numFaces(); ++f) {
+    const Vec3 a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+    const double v = a.dot(b.cross(c)) / 6.0;
+    vol += v;
+    s += v * (a + b + c) / 4.0;
+  }
+  return s / vol;
+}
+
+/// Does the upward ray from p (excluding faces touching vertex `skip`) hit a face of m?
+bool rayUpHits(const TriMesh& m, const Vec3& p, int skip) {
+  for (int f = 0; f < m.numFaces(); ++f) {
+    if (m.F(f, 0) == skip || m.F(f, 1) == skip || m.F(f, 2) == skip) continue;
+    const Vec2 a = m.V.row(m.F(f, 0)).head<2>(), b = m.V.row(m.F(f, 1)).head<2>(),
+               c = m.V.row(m.F(f, 2)).head<2>();
+    const Vec2 q = p.head<2>();
+    auto cross = [](const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(); };
+    const double d0 = cross(b - a, q - a), d1 = cross(c - b, q - b), d2 = cross(a - c, q - c);
+    const bool inside = (d0 >= 0 && d1 >= 0 && d2 >= 0) || (d0 <= 0 && d1 <= 0 && d2 <= 0);
+    if (!inside) continue;
+    const double area = d0 + d1 + d2;
+    if (std::abs(area) < 1e-300) continue;
+    const double z = (d1 * m.V(m.F(f, 0), 2) + d2 * m.V(m.F(f, 1), 2) + d0 * m.V(m.F(f, 2), 2)) / area;
+    if (z > p.z()) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!(opt.wall_m > 0) || !(opt.key_radius_m > 0) || !(opt.key_radius_m < 0.5 * opt.wall_m))
+    throwBadInput("SkinMoldOptions: need wall_m > 0 and 0 < key_radius_m < wall_m / 2 (got " +
+                  std::to_string(opt.wall_m) + ", " + std::to_string(opt.key_radius_m) + " m)");
+  if (!(opt.sprue_diameter_m > 0) || !(opt.vent_diameter_m > 0) || opt.max_vents < 0 ||
+      !(opt.vent_spacing_m >= 0) || !(opt.handle_radius_m > 0) || !(opt.handle_out_m > 0) ||
+      opt.cylinder_segments < 6 || !(opt.max_channel_tilt_deg > 0 && opt.max_channel_tilt_deg < 90))
+    throwBadInput("SkinMoldOptions: channel/handle sizes must be > 0, max_vents >= 0, "
+                  "cylinder_segments >= 6, max_channel_tilt_deg in (0, 90)");
+  if (piece.seam_loops.empty())
+    throwBadInput("buildSkinMold: piece '" + piece.name + "' has no seam (a closed skin needs no cut)");
+  SkinMold mold;
+  mold.piece = piece.name;
+  const TriMesh& S = piece.surface;
+  const int nv = S.numVertices();
+
+  // ---- outer solid (outer skin + cut faces) and core (inner skin), both closed by the same
+  // fan caps over the inner seam loops: piece + core = outer solid exactly ----
+  MeshBuilder outer, core;
+  for (int v = 0; v < nv; ++v) {
+    outer.add(S.V.row(v).transpose());
+    core.add(S.V.row(v).transpose());
+  }
+  for (int f = 0; f < S.numFaces(); ++f) {
+    const std::array<int, 3> tri = {S.F(f, 0), S.F(f, 1), S.F(f, 2)};
+    if (piece.surface_face_kind[f] == static_cast<int>(PieceFaceKind::kInner))
+      core.F.push_back({tri[0], tri[2], tri[1]});
+    else
+      outer.F.push_back(tri);
+  }
+  int largest_cap = -1;
+  double largest_area = -1;
+  std::vector<Vec3> cap_centre, cap_normal;
+  for (size_t l = 0; l < piece.seam_loops.size(); ++l) {
+    const std::vector<int>& loop = piece.inner_seam_loops[l];
+    Vec3 c = Vec3::Zero();
+    for (const int v : loop) c += S.V.row(v).transpose();
+    c /= static_cast<double>(loop.size());
+    // Cap triangles (b, a, c) for consecutive loop vertices a, b (the cut faces run a -> b).
+    Vec3 area = Vec3::Zero();
+    std::vector<Vec3> normals;
+    for (size_t k = 0; k < loop.size(); ++k) {
+      const Vec3 a = S.V.row(loop[k]), b = S.V.row(loop[(k + 1) % loop.size()]);
+      normals.push_back((a - b).cross(c - b));
+      area += 0.5 * normals.back();
+    }
+    for (size_t k = 0; k < normals.size(); ++k)
+      if (normals[k].dot(area) <= 0)
+        throwNumerical("buildSkinMold: piece '" + piece.name + "': seam loop " + std::to_string(l) +
+                       " (" + std::to_string(loop.size()) +
+                       " vertices) is not star-shaped about its centroid; its cap cannot be fanned");
+    const int oc = outer.add(c), cc = core.add(c);
+    for (size_t k = 0; k < loop.size(); ++k) {
+      const int a = loop[k], b = loop[(k + 1) % loop.size()];
+      outer.F.push_back({b, a, oc});
+      core.F.push_back({b, a, cc});
+    }
+    cap_centre.push_back(c);
+    cap_normal.push_back(area.normalized());
+    if (area.norm() > largest_area) largest_area = area.norm(), largest_cap = static_cast<int>(l);
+  }
+  mold.outer_solid = outer.build();
+  TriMesh core_solid = core.build();
+
+  // ---- parting plane: least undercut axis through the centroid ----
+  const TriMesh& O = mold.outer_solid;
+  const Vec3 centroid = volumeCentroid(O);
+  for (int axis = 0; axis < 3; ++axis) {
+    double undercut = 0;
+    for (int f = 0; f < O.numFaces(); ++f) {
+      const Vec3 a = O.V.row(O.F(f, 0)), b = O.V.row(O.F(f, 1)), c = O.V.row(O.F(f, 2));
+      const Vec3 an = 0.5 * (b - a).cross(c - a);  // area-weighted normal
+      const double side = ((a + b + c) / 3.0)[axis] >= centroid[axis] ? 1.0 : -1.0;
+      undercut += std::max(0.0, -side * an[axis]);
+    }
+    mold.undercut_area_m2[static_cast<size_t>(axis)] = undercut;
+  }
+  mold.parting_axis = static_cast<int>(
+      std::min_element(mold.undercut_area_m2.begin(), mold.undercut_area_m2.end()) -
+      mold.undercut_area_m2.begin());
+  mold.parting_offset_m = centroid[mold.parting_axis];
+  const int ax = mold.parting_axis;
+
+  // ---- block ----
+  mold.block_min_W = O.V.colwise().minCoeff().transpose() - Vec3::Constant(opt.wall_m);
+  mold.block_max_W = O.V.colwise().maxCoeff().transpose() + Vec3::Constant(opt.wall_m);
+  const Vec3 lo = mold.block_min_W, hi = mold.block_max_W;
+  mold.block_volume_m3 = (hi - lo).prod();
+
+  // ---- handle through the largest cap ----
+  {
+    const size_t l = static_cast<size_t>(largest_cap);
+    const Vec3 c = cap_centre[l], nrm = cap_normal[l];
+    double r_in = std::numeric_limits<double>::infinity();
+    for (const int v : piece.inner_seam_loops[l])
+      r_in = std::min(r_in, (S.V.row(v).transpose() - c).norm());
+    mold.handle.radius_m = std::min(opt.handle_radius_m, 0.5 * r_in);
+    double t_exit = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(nrm[k]) < 1e-12) continue;
+      t_exit = std::min(t_exit, ((nrm[k] > 0 ? hi[k] : lo[k]) - c[k]) / nrm[k]);
+    }
+    mold.handle.p_start_W = c - 0.5 * piece.min_thickness_m * nrm;
+    mold.handle.p_end_W = c + (t_exit + opt.handle_out_m) * nrm;
+  }
+
+  // ---- sprue and vents: vertical, from outer-skin vertices facing up ----
+  std::vector<Vec3> normal(static_cast<size_t>(nv), Vec3::Zero());
+  std::vector<bool> is_outer(static_cast<size_t>(nv), false), on_seam(static_cast<size_t>(nv), false);
+  std::vector<double> ring_max_z(static_cast<size_t>(nv), -std::numeric_limits<double>::infinity());
+  for (int f = 0; f < S.numFaces(); ++f) {
+    if (piece.surface_face_kind[f] != static_cast<int>(PieceFaceKind::kOuter)) continue;
+    const Vec3 a = S.V.row(S.F(f, 0)), b = S.V.row(S.F(f, 1)), c = S.V.row(S.F(f, 2));
+    const Vec3 an = (b - a).cross(c - a);
+    for (int k = 0; k < 3; ++k) {
+      const int v = S.F(f, k);
+      normal[static_cast<size_t>(v)] += an;
+      is_outer[static_cast<size_t>(v)] = true;
+      for (int j = 1; j < 3; ++j)
+        ring_max_z[static_cast<size_t>(v)] =
+            std::max(ring_max_z[static_cast<size_t>(v)], S.V(S.F(f, (k + j) % 3), 2));
+    }
+  }
+  for (const auto& loop : piece.seam_loops)
+    for (const int v : loop) on_seam[static_cast<size_t>(v)] = true;
+  const double cos_tilt = std::cos(opt.max_channel_tilt_deg * std::numbers::pi / 180.0);
+  const double depth = 0.5 * piece.min_thickness_m;
+  const double top = hi.z() + opt.handle_out_m;
+  // O's vertex indices equal S's for referenced outer vertices: O was built from S's rows,
+  // keeping only referenced ones in order, so map S -> O by position order.
+  std::vector<int> s_to_o(static_cast<size_t>(nv), -1);
+  {
+    int k = 0;
+    std::vector<bool> used(static_cast<size_t>(nv), false);
+    for (int f = 0; f < S.numFaces(); ++f)
+      if (piece.surface_face_kind[f] == static_cast<int>(PieceFaceKind::kOuter))
+        for (int c = 0; c < 3; ++c) used[static_cast<size_t>(S.F(f, c))] = true;
+    for (int v = 0; v < nv; ++v)
+      if (used[static_cast<size_t>(v)]) s_to_o[static_cast<size_t>(v)] = k++;
+  }
+  auto channelOk = [&](int v) {
+    const Vec3 n = normal[static_cast<size_t>(v)].normalized();
+    return is_outer[static_cast<size_t>(v)] && !on_seam[static_cast<size_t>(v)] && n.z() >= cos_tilt &&
+           !rayUpHits(O, S.V.row(v).transpose(), s_to_o[static_cast<size_t>(v)]);
+  };
+  auto channelAt = [&](int v, double radius) {
+    MoldCylinder m;
+    const Vec3 p = S.V.row(v).transpose();
+    m.p_start_W = p - depth * normal[static_cast<size_t>(v)].normalized();
+    m.p_end_W = Vec3(m.p_start_W.x(), m.p_start_W.y(), top);
+    m.radius_m = radius;
+    return m;
+  };
+  std::vector<int> order(static_cast<size_t>(nv));
+  for (int v = 0; v < nv; ++v) order[static_cast<size_t>(v)] = v;
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const double da = (S.V.row(a).head<2>() - centroid.head<2>().transpose()).norm();
+    const double db = (S.V.row(b).head<2>() - centroid.head<2>().transpose()).norm();
+    return da != db ? da < db : a < b;
+  });
+  int sprue_vertex = -1;
+  for (const int v : order)
+    if (channelOk(v)) {
+      sprue_vertex = v;
+      break;
+    }
+  if (sprue_vertex < 0)
+    throwNumerical("buildSkinMold: piece '" + piece.name +
+                   "' has no outer-skin vertex facing up (within max_channel_tilt_deg) with a free "
+                   "way up for the sprue");
+  mold.sprue = channelAt(sprue_vertex, 0.5 * opt.sprue_diameter_m);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return S.V(a, 2) != S.V(b, 2) ? S.V(a, 2) > S.V(b, 2) : a < b;
+  });
+  std::vector<Vec3> entries = {S.V.row(sprue_vertex).transpose()};
+  for (const int v : order) {
+    if (static_cast<int>(mold.vents.size()) >= opt.max_vents) break;
+    if (S.V(v, 2) < ring_max_z[static_cast<size_t>(v)]) continue;  // not a local maximum
+    const Vec3 p = S.V.row(v).transpose();
+    bool far = true;
+    for (const Vec3& e : entries) far = far && (e - p).norm() >= opt.vent_spacing_m;
+    if (!far || !channelOk(v)) continue;
+    mold.vents.push_back(channelAt(v, 0.5 * opt.vent_diameter_m));
+    entries.push_back(p);
+  }
+
+  // ---- keys at the parting face's corners ----
+  mold.key_radius_m = opt.key_radius_m;
+  const int u = (ax + 1) % 3, w = (ax + 2) % 3;
+  const double inset = 0.5 * opt.wall_m;
+  MeshBuilder keys;
+  for (int k = 0; k < 4; ++k) {
+    Vec3 c;
+    c[ax] = mold.parting_offset_m;
+    c[u] = k & 1 ? hi[u] - inset : lo[u] + inset;
+    c[w] = k & 2 ? hi[w] - inset : lo[w] + inset;
+    mold.key_centres_W.push_back(c);
+    addSphere(keys, c, opt.key_radius_m);
+  }
+  const TriMesh key_mesh = keys.build();
+
+  // ---- booleans ----
+  std::vector<BooleanStep> cavity_steps;
+  cavity_steps.push_back({BooleanOp::kDifference, mold.outer_solid});
+  auto cylinder = [&](const MoldCylinder& m) {
+    MeshBuilder b;
+    addCylinder(b, m.p_start_W, m.p_end_W, m.radius_m, opt.cylinder_segments);
+    return b.build();
+  };
+  const TriMesh handle_mesh = cylinder(mold.handle);
+  cavity_steps.push_back({BooleanOp::kDifference, handle_mesh});
+  cavity_steps.push_back({BooleanOp::kDifference, cylinder(mold.sprue)});
+  for (const MoldCylinder& v : mold.vents) cavity_steps.push_back({BooleanOp::kDifference, cylinder(v)});
+  const TriMesh cavity = meshBooleanChain(boxMesh(lo, hi), cavity_steps, "mold cavity block");
+  const Vec3 pad = Vec3::Constant(opt.wall_m);
+  Vec3 a_hi = hi + pad, b_lo = lo - pad;
+  a_hi[ax] = mold.parting_offset_m;
+  b_lo[ax] = mold.parting_offset_m;
+  mold.half_a = meshBooleanChain(cavity,
+                                 {{BooleanOp::kIntersection, boxMesh(lo - pad, a_hi)},
+                                  {BooleanOp::kUnion, key_mesh}},
+                                 "mold half A");
+  mold.half_b = meshBooleanChain(cavity,
+                                 {{BooleanOp::kIntersection, boxMesh(b_lo, hi + pad)},
+                                  {BooleanOp::kDifference, key_mesh}},
+                                 "mold half B");
+  mold.core = meshBoolean(core_solid, handle_mesh, BooleanOp::kUnion, "mold core");
+  mold.build_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  (void)signedVolume;
+  return mold;
+}
+
+}  // namespace skinbot::design::fabrication
