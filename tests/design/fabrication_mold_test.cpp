@@ -34,9 +34,30 @@ TriMesh box(const Vec3& lo, const Vec3& hi) {
 
 double volume(const TriMesh& m) { return mesh::checkMesh(m).signed_volume_m3; }
 
-double overlap(const TriMesh& a, const TriMesh& b) {
-  const TriMesh i = fab::meshBoolean(a, b, fab::BooleanOp::kIntersection, "test overlap");
-  return i.numFaces() ? volume(i) : 0.0;
+/// Points just inside `b` (1 um under each face centroid) that lie inside `a`, and vice
+/// versa: 0 for solids that only touch. (Independent of the booleans under test.)
+int overlapSamples(const TriMesh& a, const TriMesh& b) {
+  constexpr double kOffset = 1e-6;  // m
+  int n = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    const TriMesh& in = pass ? a : b;
+    const TriMesh& other = pass ? b : a;
+    for (int f = 0; f < in.numFaces(); ++f) {
+      const Vec3 p0 = in.V.row(in.F(f, 0)), p1 = in.V.row(in.F(f, 1)), p2 = in.V.row(in.F(f, 2));
+      const Vec3 nrm = (p1 - p0).cross(p2 - p0);
+      // The sample must lie under its own face, not across a neighbour: skip slivers whose
+      // inradius (2 area / perimeter) is below 10 offsets.
+      const double perimeter = (p1 - p0).norm() + (p2 - p1).norm() + (p0 - p2).norm();
+      if (nrm.norm() / perimeter < 10 * kOffset) continue;
+      const Vec3 q = (p0 + p1 + p2) / 3.0 - kOffset * nrm.normalized();
+      if (inside(other, q)) {
+        ++n;
+        std::printf("overlap sample at %.6f %.6f %.6f (face %d of %d, inradius %.2e m)\n", q.x(),
+                    q.y(), q.z(), f, in.numFaces(), nrm.norm() / perimeter);
+      }
+    }
+  }
+  return n;
 }
 
 void checkMold(const fab::SkinPiece& piece, const fab::SkinMold& m, const fab::SkinMoldOptions& o) {
@@ -51,14 +72,13 @@ void checkMold(const fab::SkinPiece& piece, const fab::SkinMold& m, const fab::S
   const double v_block = volume(block), v_piece = volume(piece.surface);
   const double v_core_in = volume(fab::meshBoolean(m.core, block, fab::BooleanOp::kIntersection));
   const double v_a = volume(m.half_a), v_b = volume(m.half_b);
-  // No overlaps between halves, core and piece (well below a cubic millimetre).
-  const double tol = 1e-9;
-  EXPECT_LT(std::abs(overlap(m.half_a, m.half_b)), tol);
-  EXPECT_LT(std::abs(overlap(m.half_a, m.core)), tol);
-  EXPECT_LT(std::abs(overlap(m.half_b, m.core)), tol);
-  EXPECT_LT(std::abs(overlap(m.half_a, piece.surface)), tol);
-  EXPECT_LT(std::abs(overlap(m.half_b, piece.surface)), tol);
-  EXPECT_LT(std::abs(overlap(m.core, piece.surface)), tol);
+  // No overlaps between halves, core and piece.
+  EXPECT_EQ(overlapSamples(m.half_a, m.half_b), 0);
+  EXPECT_EQ(overlapSamples(m.half_a, m.core), 0);
+  EXPECT_EQ(overlapSamples(m.half_b, m.core), 0);
+  EXPECT_EQ(overlapSamples(m.half_a, piece.surface), 0);
+  EXPECT_EQ(overlapSamples(m.half_b, piece.surface), 0);
+  EXPECT_EQ(overlapSamples(m.core, piece.surface), 0);
   // Volume balance: what the parts leave of the block is the sprue and vent channels,
   // vertical prisms from their start up through the block's top.
   const int n = o.cylinder_segments;

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <set>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -138,6 +140,65 @@ bool rayUpHits(const TriMesh& m, const Vec3& p, int skip) {
   return false;
 }
 
+/// Triangulates the cap over `loop` (rows of S.V, the cut faces traverse it a -> b) by ear
+/// clipping in the loop's mean plane; triangles traverse it b -> a (outward for the solid
+/// on the loop's left). Ears whose new edge is already an edge of S (`edges`, undirected,
+/// smaller index first) are skipped, so the cap never duplicates a surface triangle.
+/// Returns false if the projected loop is not a simple polygon.
+bool capTriangles(const TriMesh& S, const std::vector<int>& loop,
+                  const std::set<std::pair<int, int>>& edges, std::vector<std::array<int, 3>>& out,
+                  Vec3& normal) {
+  std::vector<int> poly(loop.rbegin(), loop.rend());
+  const size_t n = poly.size();
+  Vec3 area = Vec3::Zero();
+  for (size_t k = 0; k < n; ++k)
+    area += 0.5 * Vec3(S.V.row(poly[k])).cross(Vec3(S.V.row(poly[(k + 1) % n])));
+  if (area.norm() <= 0) return false;
+  normal = area.normalized();
+  const Vec3 u = normal.unitOrthogonal(), w = normal.cross(u);
+  std::vector<Vec2> p(n);
+  for (size_t k = 0; k < n; ++k) {
+    const Vec3 x = S.V.row(poly[k]).transpose();
+    p[k] = Vec2(x.dot(u), x.dot(w));
+  }
+  auto cross = [](const Vec2& a, const Vec2& b, const Vec2& c) {
+    return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+  };
+  std::vector<size_t> idx(n);
+  for (size_t k = 0; k < n; ++k) idx[k] = k;
+  while (idx.size() > 3) {
+    const size_t m = idx.size();
+    // The ear with the largest smallest angle proxy: convex, empty, best-shaped first.
+    size_t best = m;
+    double best_q = -1;
+    for (size_t k = 0; k < m; ++k) {
+      const size_t i0 = idx[(k + m - 1) % m], i1 = idx[k], i2 = idx[(k + 1) % m];
+      const double c = cross(p[i0], p[i1], p[i2]);
+      if (c <= 0) continue;
+      if (m > 3 && edges.count({std::min(poly[i0], poly[i2]), std::max(poly[i0], poly[i2])}))
+        continue;
+      bool empty = true;
+      for (size_t j = 0; j < m && empty; ++j) {
+        const size_t q = idx[j];
+        if (q == i0 || q == i1 || q == i2) continue;
+        empty = !(cross(p[i0], p[i1], p[q]) >= 0 && cross(p[i1], p[i2], p[q]) >= 0 &&
+                  cross(p[i2], p[i0], p[q]) >= 0);
+      }
+      if (!empty) continue;
+      const double e = std::max({(p[i1] - p[i0]).squaredNorm(), (p[i2] - p[i1]).squaredNorm(),
+                                 (p[i0] - p[i2]).squaredNorm()});
+      const double q = c / e;
+      if (q > best_q) best_q = q, best = k;
+    }
+    if (best == m) return false;
+    out.push_back({poly[idx[(best + m - 1) % m]], poly[idx[best]], poly[idx[(best + 1) % m]]});
+    idx.erase(idx.begin() + static_cast<std::ptrdiff_t>(best));
+  }
+  if (cross(p[idx[0]], p[idx[1]], p[idx[2]]) <= 0) return false;
+  out.push_back({poly[idx[0]], poly[idx[1]], poly[idx[2]]});
+  return true;
+}
+
 }  // namespace
 
 SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
@@ -171,6 +232,12 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
     else
       outer.F.push_back(tri);
   }
+  std::set<std::pair<int, int>> surface_edges;
+  for (int f = 0; f < S.numFaces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = S.F(f, k), b = S.F(f, (k + 1) % 3);
+      surface_edges.insert({std::min(a, b), std::max(a, b)});
+    }
   int largest_cap = -1;
   double largest_area = -1;
   std::vector<Vec3> cap_centre, cap_normal;
@@ -179,27 +246,21 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
     Vec3 c = Vec3::Zero();
     for (const int v : loop) c += S.V.row(v).transpose();
     c /= static_cast<double>(loop.size());
-    // Cap triangles (b, a, c) for consecutive loop vertices a, b (the cut faces run a -> b).
+    std::vector<std::array<int, 3>> cap;
+    Vec3 nrm;
+    if (!capTriangles(S, loop, surface_edges, cap, nrm))
+      throwNumerical("buildSkinMold: piece '" + piece.name + "': inner seam loop " +
+                     std::to_string(l) + " (" + std::to_string(loop.size()) +
+                     " vertices) does not project to a simple polygon; its cap cannot be built");
     Vec3 area = Vec3::Zero();
-    std::vector<Vec3> normals;
-    for (size_t k = 0; k < loop.size(); ++k) {
-      const Vec3 a = S.V.row(loop[k]), b = S.V.row(loop[(k + 1) % loop.size()]);
-      normals.push_back((a - b).cross(c - b));
-      area += 0.5 * normals.back();
+    for (const auto& t : cap) {
+      const Vec3 a = S.V.row(t[0]), b = S.V.row(t[1]), d = S.V.row(t[2]);
+      area += 0.5 * (b - a).cross(d - a);
     }
-    for (size_t k = 0; k < normals.size(); ++k)
-      if (normals[k].dot(area) <= 0)
-        throwNumerical("buildSkinMold: piece '" + piece.name + "': seam loop " + std::to_string(l) +
-                       " (" + std::to_string(loop.size()) +
-                       " vertices) is not star-shaped about its centroid; its cap cannot be fanned");
-    const int oc = outer.add(c), cc = core.add(c);
-    for (size_t k = 0; k < loop.size(); ++k) {
-      const int a = loop[k], b = loop[(k + 1) % loop.size()];
-      outer.F.push_back({b, a, oc});
-      core.F.push_back({b, a, cc});
-    }
+    outer.F.insert(outer.F.end(), cap.begin(), cap.end());
+    core.F.insert(core.F.end(), cap.begin(), cap.end());
     cap_centre.push_back(c);
-    cap_normal.push_back(area.normalized());
+    cap_normal.push_back(nrm);
     if (area.norm() > largest_area) largest_area = area.norm(), largest_cap = static_cast<int>(l);
   }
   mold.outer_solid = outer.build();
@@ -256,16 +317,23 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
     const Vec3 a = S.V.row(S.F(f, 0)), b = S.V.row(S.F(f, 1)), c = S.V.row(S.F(f, 2));
     const Vec3 an = (b - a).cross(c - a);
     for (int k = 0; k < 3; ++k) {
-      const int v = S.F(f, k);
-      normal[static_cast<size_t>(v)] += an;
-      is_outer[static_cast<size_t>(v)] = true;
-      for (int j = 1; j < 3; ++j)
-        ring_max_z[static_cast<size_t>(v)] =
-            std::max(ring_max_z[static_cast<size_t>(v)], S.V(S.F(f, (k + j) % 3), 2));
+      normal[static_cast<size_t>(S.F(f, k))] += an;
+      is_outer[static_cast<size_t>(S.F(f, k))] = true;
     }
   }
   for (const auto& loop : piece.seam_loops)
     for (const int v : loop) on_seam[static_cast<size_t>(v)] = true;
+  // Highest neighbour off the seam (the seam's rim is not a place for a channel).
+  for (int f = 0; f < S.numFaces(); ++f) {
+    if (piece.surface_face_kind[f] != static_cast<int>(PieceFaceKind::kOuter)) continue;
+    for (int k = 0; k < 3; ++k)
+      for (int j = 1; j < 3; ++j) {
+        const int nb = S.F(f, (k + j) % 3);
+        if (!on_seam[static_cast<size_t>(nb)])
+          ring_max_z[static_cast<size_t>(S.F(f, k))] =
+              std::max(ring_max_z[static_cast<size_t>(S.F(f, k))], S.V(nb, 2));
+      }
+  }
   const double cos_tilt = std::cos(opt.max_channel_tilt_deg * std::numbers::pi / 180.0);
   const double depth = 0.5 * piece.min_thickness_m;
   const double top = hi.z() + opt.handle_out_m;
@@ -326,6 +394,14 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
     mold.vents.push_back(channelAt(v, 0.5 * opt.vent_diameter_m));
     entries.push_back(p);
   }
+  if (mold.vents.empty() && opt.max_vents > 0)  // no free local maximum: the highest free point
+    for (const int v : order)
+      if (v != sprue_vertex && channelOk(v) &&
+          (S.V.row(v) - S.V.row(sprue_vertex)).norm() >=
+              0.5 * (opt.sprue_diameter_m + opt.vent_diameter_m) + opt.wall_m / 4) {
+        mold.vents.push_back(channelAt(v, 0.5 * opt.vent_diameter_m));
+        break;
+      }
 
   // ---- keys at the parting face's corners ----
   mold.key_radius_m = opt.key_radius_m;

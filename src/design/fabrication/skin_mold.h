@@ -18,7 +18,9 @@ struct SkinMoldOptions {
   double sprue_diameter_m = 0.006;  ///< (m, > 0)
   double vent_diameter_m = 0.002;   ///< (m, > 0)
   int max_vents = 3;                ///< vents at the cavity's highest points (>= 0)
-  double vent_spacing_m = 0.02;     ///< minimum distance between channel entries (m, >= 0)
+  /// Minimum distance between channel entries (m, >= 0). If no local maximum is that far
+  /// from the sprue, one vent goes to the highest free point a quarter wall from it.
+  double vent_spacing_m = 0.02;
   /// Sprue and vents are vertical (world +z, the mold stands as the robot does) and enter
   /// the cavity where the outer skin's normal is within this angle of +z (deg, (0, 90)).
   double max_channel_tilt_deg = 35.0;

@@ -136,6 +136,29 @@ int mergeIslands(std::vector<int>& piece, int npieces, const SurfaceGraph& g) {
   return moved;
 }
 
+/// Seam smoothing: a face with two or three edges on other pieces (a spike of its piece or
+/// a notch into the neighbour) joins the piece across most of them. Each move shortens
+/// the seams, so repeated passes end. Returns the number of faces moved.
+int smoothSeams(std::vector<int>& piece, const SurfaceGraph& g) {
+  int moved = 0;
+  for (size_t f = 0; f < piece.size(); ++f) {
+    std::map<int, int> across;
+    int boundary = 0;
+    for (int e = 0; e < 3; ++e) {
+      const int nb = g.face_neighbour(static_cast<int>(f), e);
+      if (nb >= 0 && piece[static_cast<size_t>(nb)] != piece[f])
+        ++boundary, across[piece[static_cast<size_t>(nb)]]++;
+    }
+    if (boundary < 2) continue;
+    int target = -1, best = 0;
+    for (const auto& [q, c] : across)
+      if (c > best) best = c, target = q;
+    piece[f] = target;
+    ++moved;
+  }
+  return moved;
+}
+
 double tetVolume(const MatX3& V, const MatX4i& T, int t) {
   const Vec3 a = V.row(T(t, 0)), b = V.row(T(t, 1)), c = V.row(T(t, 2)), d = V.row(T(t, 3));
   return (b - a).cross(c - a).dot(d - a) / 6.0;
@@ -311,7 +334,7 @@ std::vector<SkinPiece> splitSkinPieces(const SkinShell& shell, const RobotSpec& 
   // ---- clean-up: one patch per piece, no pinched vertices ----
   bool clean = false;
   for (int round = 0; round < opt.max_fix_rounds && !clean; ++round) {
-    int moved = mergeIslands(piece, npieces, graph);
+    int moved = mergeIslands(piece, npieces, graph) + smoothSeams(piece, graph);
     for (int v = 0; v < n; ++v) moved += fixPinch(v, piece, F, graph);
     clean = moved == 0;
   }
