@@ -92,7 +92,7 @@ void checkMold(const fab::SkinPiece& piece, const fab::SkinMold& m, const fab::S
   }
   const double rest = v_block - v_a - v_b - v_piece - v_core_in;
   EXPECT_NEAR(rest, channels, slack + 1e-9) << "block " << v_block << " halves " << v_a << " + "
-                                             << v_b << " piece " << v_piece << " core " << v_core_in;
+                                            << v_b << " piece " << v_piece << " core " << v_core_in;
   // Keys: bumps on half A, sockets in half B, at the same places.
   ASSERT_EQ(m.key_centres_W.size(), 4u);
   Vec3 up = Vec3::Zero();
@@ -111,13 +111,15 @@ void checkMold(const fab::SkinPiece& piece, const fab::SkinMold& m, const fab::S
     EXPECT_TRUE(inside(m.outer_solid, c.p_start_W)) << "channel ends outside the cavity";
     for (int k = 0; k <= 20; ++k) {
       const Vec3 p = c.p_start_W + (k / 20.0) * (c.p_end_W - c.p_start_W);
-      EXPECT_FALSE(inside(m.half_a, p) || inside(m.half_b, p)) << "channel blocked at " << p.transpose();
+      EXPECT_FALSE(inside(m.half_a, p) || inside(m.half_b, p))
+          << "channel blocked at " << p.transpose();
     }
     EXPECT_FALSE(inside(m.core, c.p_start_W)) << "channel ends in the core";
   }
   // The handle leaves the block.
-  EXPECT_TRUE(inside(m.core, m.handle.p_end_W - 0.5 * o.handle_out_m *
-                                                    (m.handle.p_end_W - m.handle.p_start_W).normalized()));
+  EXPECT_TRUE(
+      inside(m.core, m.handle.p_end_W - 0.5 * o.handle_out_m *
+                                            (m.handle.p_end_W - m.handle.p_start_W).normalized()));
   EXPECT_FALSE(inside(block, m.handle.p_end_W));
 }
 
@@ -128,8 +130,9 @@ TEST(FabricationMold, BooleansOfBoxesAreExact) {
   EXPECT_NEAR(volume(fab::meshBoolean(a, b, fab::BooleanOp::kUnion)), 15.0, 1e-12);
   EXPECT_NEAR(volume(fab::meshBoolean(a, b, fab::BooleanOp::kDifference)), 7.0, 1e-12);
   EXPECT_NEAR(volume(fab::meshBoolean(a, b, fab::BooleanOp::kIntersection)), 1.0, 1e-12);
-  const TriMesh c = fab::meshBooleanChain(
-      a, {{fab::BooleanOp::kDifference, b}, {fab::BooleanOp::kUnion, box(Vec3(1.5, 1.5, 1.5), Vec3(4, 4, 4))}});
+  const TriMesh c =
+      fab::meshBooleanChain(a, {{fab::BooleanOp::kDifference, b},
+                                {fab::BooleanOp::kUnion, box(Vec3(1.5, 1.5, 1.5), Vec3(4, 4, 4))}});
   EXPECT_TRUE(mesh::checkMesh(c).watertight());
   TriMesh open = a;
   open.F.conservativeResize(11, 3);

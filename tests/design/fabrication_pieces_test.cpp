@@ -69,8 +69,13 @@ TEST(FabricationPieces, BeetlePiecesPartitionTheSkinIntoClosedSolids) {
     total += p.volume_m3;
     for (size_t l = 0; l < p.seam_loops.size(); ++l) {
       Vec3 lo = Vec3::Constant(1e9), hi = -lo;
-      for (int v : p.seam_loops[l]) { lo = lo.cwiseMin(p.surface.V.row(v).transpose()); hi = hi.cwiseMax(p.surface.V.row(v).transpose()); }
-      std::printf("  seam %zu: %zu verts to %s, bbox %.3f %.3f %.3f .. %.3f %.3f %.3f\n", l, p.seam_loops[l].size(), p.seam_neighbours[l].c_str(), lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z());
+      for (int v : p.seam_loops[l]) {
+        lo = lo.cwiseMin(p.surface.V.row(v).transpose());
+        hi = hi.cwiseMax(p.surface.V.row(v).transpose());
+      }
+      std::printf("  seam %zu: %zu verts to %s, bbox %.3f %.3f %.3f .. %.3f %.3f %.3f\n", l,
+                  p.seam_loops[l].size(), p.seam_neighbours[l].c_str(), lo.x(), lo.y(), lo.z(),
+                  hi.x(), hi.y(), hi.z());
     }
     std::printf("piece %-12s %5zu tets %4zu outer faces, %.1f cm3, %.0f g, %zu seams, moved %d\n",
                 p.name.c_str(), p.tets.size(), p.outer_faces.size(), p.volume_m3 * 1e6,
@@ -89,10 +94,11 @@ TEST(FabricationPieces, BeetlePiecesPartitionTheSkinIntoClosedSolids) {
     if (p.kind != "leg") continue;
     // One seam, to a torso half, a near-planar section perpendicular to the first link.
     ASSERT_EQ(p.seam_loops.size(), 1u) << p.name;
-    EXPECT_EQ(p.seam_neighbours[0].rfind("torso", 0), 0u) << p.name << " meets " << p.seam_neighbours[0];
-    const auto hip_it = std::find_if(b.robot.links.begin(), b.robot.links.end(), [&](const auto& l) {
-      return l.leg == p.name && l.leg_link_index == 0;
-    });
+    EXPECT_EQ(p.seam_neighbours[0].rfind("torso", 0), 0u)
+        << p.name << " meets " << p.seam_neighbours[0];
+    const auto hip_it =
+        std::find_if(b.robot.links.begin(), b.robot.links.end(),
+                     [&](const auto& l) { return l.leg == p.name && l.leg_link_index == 0; });
     ASSERT_NE(hip_it, b.robot.links.end()) << p.name;
     const design::SkeletonLink& hip = *hip_it;
     double lo = 1e9, hi = -1e9;
@@ -140,5 +146,7 @@ TEST(FabricationPieces, LeftRightSplitAlsoPartitions) {
   }
   EXPECT_EQ(tets, static_cast<size_t>(b.shell.tets.numTets()));
   EXPECT_EQ(pieces[4].name, "torso_left");
-  EXPECT_THROW(fab::splitSkinPieces(b.shell, b.robot, {fab::TorsoSplit::kFrontRear, 0.8, 1.5, -1.0}), Error);
+  EXPECT_THROW(
+      fab::splitSkinPieces(b.shell, b.robot, {fab::TorsoSplit::kFrontRear, 2.0, 0.8, 1.5, -1.0}),
+      Error);
 }

@@ -4,6 +4,7 @@
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Surface_mesh.h>
+
 #include <string>
 #include <unordered_map>
 
@@ -22,9 +23,9 @@ Mesh toCgal(const TriMesh& m, const std::string& what) {
   for (int v = 0; v < m.numVertices(); ++v)
     vid[static_cast<size_t>(v)] = out.add_vertex(Kernel::Point_3(m.V(v, 0), m.V(v, 1), m.V(v, 2)));
   for (int f = 0; f < m.numFaces(); ++f) {
-    const auto fi = out.add_face(vid[static_cast<size_t>(m.F(f, 0))],
-                                 vid[static_cast<size_t>(m.F(f, 1))],
-                                 vid[static_cast<size_t>(m.F(f, 2))]);
+    const auto fi =
+        out.add_face(vid[static_cast<size_t>(m.F(f, 0))], vid[static_cast<size_t>(m.F(f, 1))],
+                     vid[static_cast<size_t>(m.F(f, 2))]);
     if (fi == Mesh::null_face())
       throwBadInput(what + ": face " + std::to_string(f) +
                     " makes the mesh non-manifold or misoriented (a closed 2-manifold expected)");
@@ -62,8 +63,12 @@ void apply(Mesh& a, Mesh& b, BooleanOp op, const std::string& what) {
   Mesh out;
   bool ok = false;
   switch (op) {
-    case BooleanOp::kUnion: ok = PMP::corefine_and_compute_union(a, b, out); break;
-    case BooleanOp::kDifference: ok = PMP::corefine_and_compute_difference(a, b, out); break;
+    case BooleanOp::kUnion:
+      ok = PMP::corefine_and_compute_union(a, b, out);
+      break;
+    case BooleanOp::kDifference:
+      ok = PMP::corefine_and_compute_difference(a, b, out);
+      break;
     case BooleanOp::kIntersection:
       ok = PMP::corefine_and_compute_intersection(a, b, out);
       break;

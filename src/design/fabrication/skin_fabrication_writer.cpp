@@ -65,8 +65,7 @@ void writeSkinFabrication(const std::filesystem::path& dir, const std::vector<Sk
       for (const Vec3& k : m.key_centres_W) keys.push_back(vec(k));
       nlohmann::json vents = nlohmann::json::array();
       for (const MoldCylinder& v : m.vents) vents.push_back(cylinder(v));
-      j["mold"] = {{"files",
-                    {base + "_half_a.stl", base + "_half_b.stl", base + "_core.stl"}},
+      j["mold"] = {{"files", {base + "_half_a.stl", base + "_half_b.stl", base + "_core.stl"}},
                    {"block_min_m", vec(m.block_min_W)},
                    {"block_max_m", vec(m.block_max_W)},
                    {"block_volume_m3", m.block_volume_m3},

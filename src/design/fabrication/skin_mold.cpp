@@ -7,8 +7,8 @@
 #include <limits>
 #include <numbers>
 #include <set>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/error.h"
@@ -39,7 +39,8 @@ struct MeshBuilder {
     m.F.resize(static_cast<Eigen::Index>(F.size()), 3);
     for (size_t f = 0; f < F.size(); ++f)
       for (int c = 0; c < 3; ++c)
-        m.F(static_cast<Eigen::Index>(f), c) = map[static_cast<size_t>(F[f][static_cast<size_t>(c)])];
+        m.F(static_cast<Eigen::Index>(f), c) =
+            map[static_cast<size_t>(F[f][static_cast<size_t>(c)])];
     return m;
   }
 };
@@ -121,8 +122,9 @@ Vec3 volumeCentroid(const TriMesh& m) {
   return s / vol;
 }
 
-/// Does the upward ray from p (excluding faces touching vertex `skip`) hit a face of m?
-bool rayUpHits(const TriMesh& m, const Vec3& p, int skip) {
+/// Number of faces of m (excluding those touching vertex `skip`) the upward ray from p crosses.
+int rayUpCrossings(const TriMesh& m, const Vec3& p, int skip) {
+  int count = 0;
   for (int f = 0; f < m.numFaces(); ++f) {
     if (m.F(f, 0) == skip || m.F(f, 1) == skip || m.F(f, 2) == skip) continue;
     const Vec2 a = m.V.row(m.F(f, 0)).head<2>(), b = m.V.row(m.F(f, 1)).head<2>(),
@@ -134,10 +136,11 @@ bool rayUpHits(const TriMesh& m, const Vec3& p, int skip) {
     if (!inside) continue;
     const double area = d0 + d1 + d2;
     if (std::abs(area) < 1e-300) continue;
-    const double z = (d1 * m.V(m.F(f, 0), 2) + d2 * m.V(m.F(f, 1), 2) + d0 * m.V(m.F(f, 2), 2)) / area;
-    if (z > p.z()) return true;
+    const double z =
+        (d1 * m.V(m.F(f, 0), 2) + d2 * m.V(m.F(f, 1), 2) + d0 * m.V(m.F(f, 2), 2)) / area;
+    if (z > p.z()) ++count;
   }
-  return false;
+  return count;
 }
 
 /// Triangulates the cap over `loop` (rows of S.V, the cut faces traverse it a -> b) by ear
@@ -209,10 +212,12 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
   if (!(opt.sprue_diameter_m > 0) || !(opt.vent_diameter_m > 0) || opt.max_vents < 0 ||
       !(opt.vent_spacing_m >= 0) || !(opt.handle_radius_m > 0) || !(opt.handle_out_m > 0) ||
       opt.cylinder_segments < 6 || !(opt.max_channel_tilt_deg > 0 && opt.max_channel_tilt_deg < 90))
-    throwBadInput("SkinMoldOptions: channel/handle sizes must be > 0, max_vents >= 0, "
-                  "cylinder_segments >= 6, max_channel_tilt_deg in (0, 90)");
+    throwBadInput(
+        "SkinMoldOptions: channel/handle sizes must be > 0, max_vents >= 0, "
+        "cylinder_segments >= 6, max_channel_tilt_deg in (0, 90)");
   if (piece.seam_loops.empty())
-    throwBadInput("buildSkinMold: piece '" + piece.name + "' has no seam (a closed skin needs no cut)");
+    throwBadInput("buildSkinMold: piece '" + piece.name +
+                  "' has no seam (a closed skin needs no cut)");
   SkinMold mold;
   mold.piece = piece.name;
   const TriMesh& S = piece.surface;
@@ -310,7 +315,8 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
 
   // ---- sprue and vents: vertical, from outer-skin vertices facing up ----
   std::vector<Vec3> normal(static_cast<size_t>(nv), Vec3::Zero());
-  std::vector<bool> is_outer(static_cast<size_t>(nv), false), on_seam(static_cast<size_t>(nv), false);
+  std::vector<bool> is_outer(static_cast<size_t>(nv), false),
+      on_seam(static_cast<size_t>(nv), false);
   std::vector<double> ring_max_z(static_cast<size_t>(nv), -std::numeric_limits<double>::infinity());
   for (int f = 0; f < S.numFaces(); ++f) {
     if (piece.surface_face_kind[f] != static_cast<int>(PieceFaceKind::kOuter)) continue;
@@ -351,8 +357,9 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
   }
   auto channelOk = [&](int v) {
     const Vec3 n = normal[static_cast<size_t>(v)].normalized();
-    return is_outer[static_cast<size_t>(v)] && !on_seam[static_cast<size_t>(v)] && n.z() >= cos_tilt &&
-           !rayUpHits(O, S.V.row(v).transpose(), s_to_o[static_cast<size_t>(v)]);
+    return is_outer[static_cast<size_t>(v)] && !on_seam[static_cast<size_t>(v)] &&
+           n.z() >= cos_tilt &&
+           rayUpCrossings(O, S.V.row(v).transpose(), s_to_o[static_cast<size_t>(v)]) == 0;
   };
   auto channelAt = [&](int v, double radius) {
     MoldCylinder m;
@@ -375,14 +382,24 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
       sprue_vertex = v;
       break;
     }
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return S.V(a, 2) != S.V(b, 2) ? S.V(a, 2) > S.V(b, 2) : a < b; });
+  if (sprue_vertex < 0)  // no skin facing up (a hanging limb): the highest point off the seam
+    for (const int v : order) {
+      if (!is_outer[static_cast<size_t>(v)] || on_seam[static_cast<size_t>(v)]) continue;
+      // From inside the rubber straight up, leaving the outer solid once (through the cut).
+      const Vec3 start =
+          S.V.row(v).transpose() - depth * normal[static_cast<size_t>(v)].normalized();
+      if (rayUpCrossings(O, start, -1) == 1) {
+        sprue_vertex = v;
+        break;
+      }
+    }
   if (sprue_vertex < 0)
     throwNumerical("buildSkinMold: piece '" + piece.name +
                    "' has no outer-skin vertex facing up (within max_channel_tilt_deg) with a free "
                    "way up for the sprue");
   mold.sprue = channelAt(sprue_vertex, 0.5 * opt.sprue_diameter_m);
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return S.V(a, 2) != S.V(b, 2) ? S.V(a, 2) > S.V(b, 2) : a < b;
-  });
   std::vector<Vec3> entries = {S.V.row(sprue_vertex).transpose()};
   for (const int v : order) {
     if (static_cast<int>(mold.vents.size()) >= opt.max_vents) break;
@@ -429,23 +446,22 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
   const TriMesh handle_mesh = cylinder(mold.handle);
   cavity_steps.push_back({BooleanOp::kDifference, handle_mesh});
   cavity_steps.push_back({BooleanOp::kDifference, cylinder(mold.sprue)});
-  for (const MoldCylinder& v : mold.vents) cavity_steps.push_back({BooleanOp::kDifference, cylinder(v)});
+  for (const MoldCylinder& v : mold.vents)
+    cavity_steps.push_back({BooleanOp::kDifference, cylinder(v)});
   const TriMesh cavity = meshBooleanChain(boxMesh(lo, hi), cavity_steps, "mold cavity block");
   const Vec3 pad = Vec3::Constant(opt.wall_m);
   Vec3 a_hi = hi + pad, b_lo = lo - pad;
   a_hi[ax] = mold.parting_offset_m;
   b_lo[ax] = mold.parting_offset_m;
-  mold.half_a = meshBooleanChain(cavity,
-                                 {{BooleanOp::kIntersection, boxMesh(lo - pad, a_hi)},
-                                  {BooleanOp::kUnion, key_mesh}},
-                                 "mold half A");
-  mold.half_b = meshBooleanChain(cavity,
-                                 {{BooleanOp::kIntersection, boxMesh(b_lo, hi + pad)},
-                                  {BooleanOp::kDifference, key_mesh}},
-                                 "mold half B");
+  mold.half_a = meshBooleanChain(
+      cavity, {{BooleanOp::kIntersection, boxMesh(lo - pad, a_hi)}, {BooleanOp::kUnion, key_mesh}},
+      "mold half A");
+  mold.half_b = meshBooleanChain(
+      cavity,
+      {{BooleanOp::kIntersection, boxMesh(b_lo, hi + pad)}, {BooleanOp::kDifference, key_mesh}},
+      "mold half B");
   mold.core = meshBoolean(core_solid, handle_mesh, BooleanOp::kUnion, "mold core");
-  mold.build_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  mold.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   (void)signedVolume;
   return mold;
 }

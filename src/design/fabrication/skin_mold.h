@@ -49,8 +49,8 @@ struct SkinMold {
   /// solid exactly) united with the handle rod.
   TriMesh core;
   Vec3 block_min_W = Vec3::Zero(), block_max_W = Vec3::Zero();  ///< the block (m, world)
-  int parting_axis = 2;          ///< 0 x, 1 y, 2 z: the parting plane's normal
-  double parting_offset_m = 0;   ///< the plane: coordinate[parting_axis] = offset (m)
+  int parting_axis = 2;         ///< 0 x, 1 y, 2 z: the parting plane's normal
+  double parting_offset_m = 0;  ///< the plane: coordinate[parting_axis] = offset (m)
   /// Per axis: outer skin area (m²) facing against its half's draw direction, projected
   /// (sum of area x max(0, -side x n_axis)); the parting axis has the least.
   std::array<double, 3> undercut_area_m2{};
@@ -69,7 +69,9 @@ struct SkinMold {
 /// sit at the four corners of the parting face, wall / 2 in from the block's sides. The
 /// sprue enters at the outer-skin vertex nearest (horizontally) to the centroid whose
 /// normal is within max_channel_tilt_deg of +z and whose way up is free; vents at the
-/// highest such local maxima of the outer skin; both end half the piece's thinnest
+/// highest such local maxima of the outer skin (a piece with no skin facing up, such as a
+/// hanging limb, gets its sprue at its highest point off the seam, rising through its cut,
+/// and no vents unless one qualifies); all channels end half the piece's thinnest
 /// thickness under the outer skin. The handle leaves the core through the largest seam
 /// cap (inner seam loop) along the cap's normal. All parts are closed, outward meshes (m, world).
 /// Throws Error(kBadInput) for bad options, Error(kNumerical) when a cap cannot be fanned

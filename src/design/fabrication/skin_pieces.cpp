@@ -18,7 +18,7 @@ namespace {
 
 /// Outer surface connectivity: for every face its three edge neighbours.
 struct SurfaceGraph {
-  MatX3i face_neighbour;                      ///< #F by 3: across edge (F(f,k), F(f,k+1)), -1 if none
+  MatX3i face_neighbour;  ///< #F by 3: across edge (F(f,k), F(f,k+1)), -1 if none
   std::vector<std::vector<int>> vertex_faces;  ///< per outer vertex, incident faces (ascending)
 };
 
@@ -77,7 +77,8 @@ int fixPinch(int v, std::vector<int>& piece, const MatX3i& F, const SurfaceGraph
     // Target: the most frequent other piece around v (ties: lowest index).
     int target = -1, best = -1;
     for (const auto& [q, qf] : by_piece)
-      if (q != p && static_cast<int>(qf.size()) > best) best = static_cast<int>(qf.size()), target = q;
+      if (q != p && static_cast<int>(qf.size()) > best)
+        best = static_cast<int>(qf.size()), target = q;
     if (target < 0) continue;
     for (const auto& [f, c] : comp)
       if (c != keep) piece[static_cast<size_t>(f)] = target, ++moved;
@@ -124,7 +125,8 @@ int mergeIslands(std::vector<int>& piece, int npieces, const SurfaceGraph& g) {
     for (const int f : comps[c])
       for (int e = 0; e < 3; ++e) {
         const int nb = g.face_neighbour(f, e);
-        if (nb >= 0 && piece[static_cast<size_t>(nb)] != p) shared[piece[static_cast<size_t>(nb)]]++;
+        if (nb >= 0 && piece[static_cast<size_t>(nb)] != p)
+          shared[piece[static_cast<size_t>(nb)]]++;
       }
     int target = -1, best = 0;
     for (const auto& [q, cnt] : shared)
@@ -136,9 +138,9 @@ int mergeIslands(std::vector<int>& piece, int npieces, const SurfaceGraph& g) {
   return moved;
 }
 
-/// Seam smoothing: a face with two or three edges on other pieces (a spike of its piece or
-/// a notch into the neighbour) joins the piece across most of them. Each move shortens
-/// the seams, so repeated passes end. Returns the number of faces moved.
+/// Seam smoothing: a face with two or three edges on one other piece (a spike of its piece
+/// or a notch into the neighbour) joins that piece. Each move shortens the seams by at
+/// least one edge, so repeated passes end. Returns the number of faces moved.
 int smoothSeams(std::vector<int>& piece, const SurfaceGraph& g) {
   int moved = 0;
   for (size_t f = 0; f < piece.size(); ++f) {
@@ -153,6 +155,7 @@ int smoothSeams(std::vector<int>& piece, const SurfaceGraph& g) {
     int target = -1, best = 0;
     for (const auto& [q, c] : across)
       if (c > best) best = c, target = q;
+    if (best < 2) continue;  // edges to different pieces: moving would not shorten the seams
     piece[f] = target;
     ++moved;
   }
@@ -174,8 +177,9 @@ std::vector<SkinPiece> splitSkinPieces(const SkinShell& shell, const RobotSpec& 
   if (opt.max_fix_rounds <= 0) throwBadInput("SkinPieceOptions.max_fix_rounds must be > 0");
   if (!(opt.scan_start_fraction > 0 && opt.scan_start_fraction <= 1) ||
       !(opt.merge_radius_factor > 1))
-    throwBadInput("SkinPieceOptions: scan_start_fraction must be in (0, 1] and "
-                  "merge_radius_factor > 1");
+    throwBadInput(
+        "SkinPieceOptions: scan_start_fraction must be in (0, 1] and "
+        "merge_radius_factor > 1");
   const MatX3i& F = shell.outer_faces;
   const MatX3& V = shell.tets.V;
   const int n = shell.surface_vertices, nf = static_cast<int>(F.rows());
@@ -199,8 +203,8 @@ std::vector<SkinPiece> splitSkinPieces(const SkinShell& shell, const RobotSpec& 
     }
     const int g = static_cast<int>(it - legs.begin());
     group_of_link[l] = g;
-    if (link.leg_link_index < robot.links[static_cast<size_t>(first_link[static_cast<size_t>(g)])]
-                                  .leg_link_index)
+    if (link.leg_link_index <
+        robot.links[static_cast<size_t>(first_link[static_cast<size_t>(g)])].leg_link_index)
       first_link[static_cast<size_t>(g)] = static_cast<int>(l);
   }
   if (!has_torso || legs.empty())
@@ -208,13 +212,13 @@ std::vector<SkinPiece> splitSkinPieces(const SkinShell& shell, const RobotSpec& 
                   "' needs a torso link and leg links to cut the skin into pieces");
 
   MatX3 C(nf, 3);
-  for (int f = 0; f < nf; ++f)
-    C.row(f) = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))) / 3.0;
+  for (int f = 0; f < nf; ++f) C.row(f) = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))) / 3.0;
   const VecXi nearest = nearestLinkPerVertex(C, robot);
   const SurfaceGraph graph = buildGraph(F, n);
 
   std::vector<int> group(static_cast<size_t>(nf));
-  for (int f = 0; f < nf; ++f) group[static_cast<size_t>(f)] = group_of_link[static_cast<size_t>(nearest[f])];
+  for (int f = 0; f < nf; ++f)
+    group[static_cast<size_t>(f)] = group_of_link[static_cast<size_t>(nearest[f])];
 
   // ---- hip cuts: a plane perpendicular to each leg's first link ----
   // Scanning planes from the first link's far end towards the hip, the section loop around
@@ -226,57 +230,76 @@ std::vector<SkinPiece> splitSkinPieces(const SkinShell& shell, const RobotSpec& 
     for (int k = 0; k < 3; ++k) mean_edge += (V.row(F(f, k)) - V.row(F(f, (k + 1) % 3))).norm();
   mean_edge /= 3.0 * nf;
   for (int g = 0; g < nlegs; ++g) {
-    const SkeletonLink& l0 = robot.links[static_cast<size_t>(first_link[static_cast<size_t>(g)])];
-    const Vec3 hip = l0.p_WJ, d = l0.direction_W.normalized();
-    const double s_end = l0.start_offset_m + l0.length_m;
+    // The leg's links from the hip out.
+    std::vector<int> chain;
+    for (size_t l = 0; l < robot.links.size(); ++l)
+      if (group_of_link[l] == g) chain.push_back(static_cast<int>(l));
+    std::sort(chain.begin(), chain.end(), [&](int x, int y) {
+      return robot.links[static_cast<size_t>(x)].leg_link_index <
+             robot.links[static_cast<size_t>(y)].leg_link_index;
+    });
     VecX s_lo(nf), s_hi(nf), s_c(nf), rho(nf);
-    for (int f = 0; f < nf; ++f) {
-      s_lo[f] = std::numeric_limits<double>::infinity();
-      s_hi[f] = -s_lo[f];
-      for (int k = 0; k < 3; ++k) {
-        const double sv = (V.row(F(f, k)).transpose() - hip).dot(d);
-        s_lo[f] = std::min(s_lo[f], sv);
-        s_hi[f] = std::max(s_hi[f], sv);
-      }
-      const Vec3 r = C.row(f).transpose() - hip;
-      s_c[f] = r.dot(d);
-      rho[f] = (r - s_c[f] * d).norm();
-    }
+    double s_cut = 0;
     auto eligible = [&](int f) {
       const int gf = group[static_cast<size_t>(f)];
       return gf == g || gf == kTorso;
     };
-    double s_cut = 0, r_ref = -1;
-    const double step = 0.25 * mean_edge;
-    std::vector<int> mark(static_cast<size_t>(nf), -1);
-    int stamp = 0;
-    for (double sk = opt.scan_start_fraction * s_end; sk > 0; sk -= step, ++stamp) {
-      int seed = -1;
-      for (int f = 0; f < nf; ++f)
-        if (eligible(f) && s_lo[f] <= sk && s_hi[f] > sk && (seed < 0 || rho[f] < rho[seed]))
-          seed = f;
-      if (seed < 0) continue;
-      double max_rho = 0;
-      std::vector<int> stack = {seed};
-      mark[static_cast<size_t>(seed)] = stamp;
-      while (!stack.empty()) {
-        const int f = stack.back();
-        stack.pop_back();
-        max_rho = std::max(max_rho, rho[f]);
-        for (int e = 0; e < 3; ++e) {
-          const int nb = graph.face_neighbour(f, e);
-          if (nb < 0 || mark[static_cast<size_t>(nb)] == stamp || !eligible(nb) ||
-              !(s_lo[nb] <= sk && s_hi[nb] > sk))
-            continue;
-          mark[static_cast<size_t>(nb)] = stamp;
-          stack.push_back(nb);
+    for (size_t ci = 0; ci < chain.size(); ++ci) {
+      const SkeletonLink& l0 = robot.links[static_cast<size_t>(chain[ci])];
+      const Vec3 hip = l0.p_WJ, d = l0.direction_W.normalized();
+      const double s_end = l0.start_offset_m + l0.length_m;
+      for (int f = 0; f < nf; ++f) {
+        s_lo[f] = std::numeric_limits<double>::infinity();
+        s_hi[f] = -s_lo[f];
+        for (int k = 0; k < 3; ++k) {
+          const double sv = (V.row(F(f, k)).transpose() - hip).dot(d);
+          s_lo[f] = std::min(s_lo[f], sv);
+          s_hi[f] = std::max(s_hi[f], sv);
+        }
+        const Vec3 r = C.row(f).transpose() - hip;
+        s_c[f] = r.dot(d);
+        rho[f] = (r - s_c[f] * d).norm();
+      }
+      double r_ref = -1;
+      s_cut = 0;
+      const double step = 0.25 * mean_edge;
+      std::vector<int> mark(static_cast<size_t>(nf), -1);
+      int stamp = 0;
+      for (double sk = opt.scan_start_fraction * s_end; sk > 0; sk -= step, ++stamp) {
+        int seed = -1;
+        for (int f = 0; f < nf; ++f)
+          if (eligible(f) && s_lo[f] <= sk && s_hi[f] > sk && (seed < 0 || rho[f] < rho[seed]))
+            seed = f;
+        if (seed < 0) continue;
+        double max_rho = 0;
+        std::vector<int> stack = {seed};
+        mark[static_cast<size_t>(seed)] = stamp;
+        while (!stack.empty()) {
+          const int f = stack.back();
+          stack.pop_back();
+          max_rho = std::max(max_rho, rho[f]);
+          for (int e = 0; e < 3; ++e) {
+            const int nb = graph.face_neighbour(f, e);
+            if (nb < 0 || mark[static_cast<size_t>(nb)] == stamp || !eligible(nb) ||
+                !(s_lo[nb] <= sk && s_hi[nb] > sk))
+              continue;
+            mark[static_cast<size_t>(nb)] = stamp;
+            stack.push_back(nb);
+          }
+        }
+        if (r_ref < 0) {
+          r_ref = max_rho;
+          // Still inside the body (a short hip link): the section is no limb; try the next link.
+          if (r_ref > opt.limb_radius_factor * l0.width_m && ci + 1 < chain.size()) break;
+        }
+        if (max_rho > opt.merge_radius_factor * r_ref) {
+          s_cut = std::min(sk + opt.hip_cut_margin_m, opt.scan_start_fraction * s_end);
+          break;
         }
       }
-      if (r_ref < 0) r_ref = max_rho;
-      if (max_rho > opt.merge_radius_factor * r_ref) {
-        s_cut = std::min(sk + opt.hip_cut_margin_m, opt.scan_start_fraction * s_end);
-        break;
-      }
+      if (r_ref >= 0 && r_ref > opt.limb_radius_factor * l0.width_m && ci + 1 < chain.size())
+        continue;
+      break;
     }
     // The leg: the patch beyond the plane connected to the leg's own faces farthest out.
     int seed = -1;
@@ -363,7 +386,8 @@ std::vector<SkinPiece> splitSkinPieces(const SkinShell& shell, const RobotSpec& 
   }
   for (int f = 0; f < nf; ++f) {
     std::vector<int>& links = pieces[static_cast<size_t>(piece[static_cast<size_t>(f)])].links;
-    if (std::find(links.begin(), links.end(), nearest[f]) == links.end()) links.push_back(nearest[f]);
+    if (std::find(links.begin(), links.end(), nearest[f]) == links.end())
+      links.push_back(nearest[f]);
   }
   const int nt = shell.tets.numTets();
   std::vector<int> tet_piece(static_cast<size_t>(nt));
@@ -400,7 +424,8 @@ std::vector<SkinPiece> splitSkinPieces(const SkinShell& shell, const RobotSpec& 
     if (j - i > 2)
       throwInternal("splitSkinPieces: a tet face is shared by " + std::to_string(j - i) + " tets");
     if (j - i == 1) {
-      piece_tris[static_cast<size_t>(tet_piece[static_cast<size_t>(faces[i].tet)])].push_back(faces[i].tri);
+      piece_tris[static_cast<size_t>(tet_piece[static_cast<size_t>(faces[i].tet)])].push_back(
+          faces[i].tri);
     } else {
       const int pa = tet_piece[static_cast<size_t>(faces[i].tet)];
       const int pb = tet_piece[static_cast<size_t>(faces[i + 1].tet)];
@@ -439,7 +464,7 @@ std::vector<SkinPiece> splitSkinPieces(const SkinShell& shell, const RobotSpec& 
         layer_min = std::min(layer_min, shell.vertex_layer[tris[k][static_cast<size_t>(c)]]);
         layer_max = std::max(layer_max, shell.vertex_layer[tris[k][static_cast<size_t>(c)]]);
       }
-      const PieceFaceKind kind = layer_max == 0                ? PieceFaceKind::kOuter
+      const PieceFaceKind kind = layer_max == 0              ? PieceFaceKind::kOuter
                                  : layer_min == shell.layers ? PieceFaceKind::kInner
                                                              : PieceFaceKind::kCut;
       sp.surface_face_kind[static_cast<Eigen::Index>(k)] = static_cast<int>(kind);

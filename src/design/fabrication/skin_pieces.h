@@ -26,13 +26,17 @@ enum class TorsoSplit {
 
 struct SkinPieceOptions {
   TorsoSplit torso_split = TorsoSplit::kFrontRear;
-  /// The leg-torso cut is a plane perpendicular to the leg's first link (at the hip).
+  /// The leg-torso cut is a plane perpendicular to a leg link near the hip (see below).
   /// Planes are scanned from scan_start_fraction ((0, 1]) of the first link's far end
   /// towards the hip; the section loop of the skin around the link is a limb section
   /// while its largest distance from the link axis stays within merge_radius_factor (> 1)
   /// times that of the first plane. The first plane where it grows beyond is where the
   /// limb merges into the body; the cut lies hip_cut_margin_m (m, >= 0) beyond it (towards
   /// the foot, at most at the scan start), so the seam is a clean section of the limb.
+  /// The cut is across the first leg link (from the hip) whose section at the scan start
+  /// is a limb: largest distance from the axis at most limb_radius_factor (> 0) x the
+  /// link's printed width (a short hip link inside the body is skipped).
+  double limb_radius_factor = 2.0;
   double scan_start_fraction = 0.8;
   double merge_radius_factor = 1.5;
   double hip_cut_margin_m = 0.008;
@@ -44,11 +48,11 @@ enum class PieceFaceKind { kOuter = 0, kInner = 1, kCut = 2 };
 
 /// One moldable skin piece.
 struct SkinPiece {
-  std::string name;                ///< "front_left", ..., "torso_front", "torso_rear"
-  std::string kind;                ///< "leg" or "torso" (a torso half also carries head/tail)
-  std::vector<int> links;          ///< RobotSpec::links whose skin it is (ascending)
-  std::vector<int> outer_faces;    ///< rows of SkinShell::outer_faces (prism columns), ascending
-  std::vector<int> tets;           ///< rows of SkinShell::tets.T, ascending
+  std::string name;              ///< "front_left", ..., "torso_front", "torso_rear"
+  std::string kind;              ///< "leg" or "torso" (a torso half also carries head/tail)
+  std::vector<int> links;        ///< RobotSpec::links whose skin it is (ascending)
+  std::vector<int> outer_faces;  ///< rows of SkinShell::outer_faces (prism columns), ascending
+  std::vector<int> tets;         ///< rows of SkinShell::tets.T, ascending
   /// Closed, manifold, outward surface: outer skin, inner skin and the cut faces (m, world).
   TriMesh surface;
   VecXi surface_vertex;     ///< #surface.V: index of the vertex in SkinShell::tets.V
