@@ -67,16 +67,6 @@ TEST(FabricationPieces, BeetlePiecesPartitionTheSkinIntoClosedSolids) {
     // A thickened patch with k boundary loops: chi(surface) = 2 chi(patch) = 2 (2 - k).
     EXPECT_EQ(r.euler_characteristic, 2 * (2 - static_cast<int>(p.seam_loops.size()))) << p.name;
     total += p.volume_m3;
-    for (size_t l = 0; l < p.seam_loops.size(); ++l) {
-      Vec3 lo = Vec3::Constant(1e9), hi = -lo;
-      for (int v : p.seam_loops[l]) {
-        lo = lo.cwiseMin(p.surface.V.row(v).transpose());
-        hi = hi.cwiseMax(p.surface.V.row(v).transpose());
-      }
-      std::printf("  seam %zu: %zu verts to %s, bbox %.3f %.3f %.3f .. %.3f %.3f %.3f\n", l,
-                  p.seam_loops[l].size(), p.seam_neighbours[l].c_str(), lo.x(), lo.y(), lo.z(),
-                  hi.x(), hi.y(), hi.z());
-    }
     std::printf("piece %-12s %5zu tets %4zu outer faces, %.1f cm3, %.0f g, %zu seams, moved %d\n",
                 p.name.c_str(), p.tets.size(), p.outer_faces.size(), p.volume_m3 * 1e6,
                 p.mass_kg * 1e3, p.seam_loops.size(), p.moved_columns);
