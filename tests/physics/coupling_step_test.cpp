@@ -5,8 +5,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "mesh/tet_box.h"
 #include "physics/coupling/coupled_step.h"
+#include "physics/coupling_leg_fixture.h"
 #include "physics/fem/incremental_potential.h"
 #include "physics/multibody/bias_forces.h"
 #include "physics/multibody/forward_kinematics.h"
@@ -18,95 +18,8 @@ using namespace skinbot;
 using namespace skinbot::physics;
 namespace cp = skinbot::physics::coupling;
 
-namespace {
-
-/// A floating two-link "leg": root box along x and a child link jointed at x = 0.1 (axis y).
-multibody::Model twoLinkLeg(bool floating, double torque_limit = 1.96) {
-  multibody::Model m;
-  m.floating_base = floating;
-  multibody::Link root;
-  root.name = "upper";
-  root.mass_kg = 0.4;
-  root.p_LCom = Vec3(0.05, 0, 0);
-  root.I_Com_L = Vec3(2e-4, 6e-4, 6e-4).asDiagonal();
-  multibody::Link child;
-  child.name = "lower";
-  child.parent = 0;
-  child.joint_name = "knee";
-  child.p_PJ = Vec3(0.1, 0, 0);
-  child.axis_J = Vec3::UnitY();
-  child.lower_rad = -2.5;
-  child.upper_rad = 2.5;
-  child.torque_limit_nm = torque_limit;
-  child.mass_kg = 0.3;
-  child.p_LCom = Vec3(0.05, 0, 0);
-  child.I_Com_L = Vec3(1.5e-4, 4e-4, 4e-4).asDiagonal();
-  m.links = {root, child};
-  return m;
-}
-
-/// Sleeve around the x axis from x = 0.03 to 0.17 (r 20..30 mm) at height z0.
-TetMesh sleeve(double z0) {
-  TetMesh s = mesh::makeTetSleeve(0.02, 0.03, 0.14, 12, 1, 7);
-  // Turn the 12-gon by half a segment so that a flat face, not an edge, is at the bottom.
-  const Mat3 Rz = Eigen::AngleAxisd(M_PI / 12, Vec3::UnitZ()).toRotationMatrix();
-  for (int i = 0; i < s.numVertices(); ++i) {
-    const Vec3 p = Rz * s.V.row(i).transpose();
-    s.V.row(i) = Vec3(p.z() + 0.03, p.y(), -p.x() + z0);  // rotation about y (+90°) then shift
-  }
-  return s;
-}
-
-struct Fixture {
-  cp::CoupledModel model;
-  VecX q0;
-};
-
-Fixture legFixture(bool floating, bool gravity, bool contact, double E = 2e5, double z0 = 0.2) {
-  Fixture f;
-  f.model.skeleton = twoLinkLeg(floating);
-  f.model.skeleton.gravity_W = gravity ? Vec3(0, 0, -9.81) : Vec3::Zero();
-  const TetMesh skin = sleeve(z0);
-  fem::NeoHookeanMaterial mat;
-  mat.youngs_modulus_pa = E;
-  mat.poisson_ratio = 0.45;
-  mat.density_kg_m3 = 1100;
-  fem::FemModelOptions fo;
-  fo.gravity_W = f.model.skeleton.gravity_W;
-  fo.rayleigh_alpha_per_s = 0.0;
-  f.model.skin = fem::makeFemModel(skin, {mat}, {}, fo);
-  const int nq = f.model.skeleton.nq();
-  f.q0 = VecX::Zero(nq);
-  if (floating) {
-    f.q0.head<3>() = Vec3(0, 0, z0);
-    f.q0[3] = 1.0;
-  }
-  // Glue: inner-radius vertices near each end (x < 0.045 -> upper, x > 0.155 -> lower).
-  std::vector<std::pair<int, int>> vl;
-  for (int i = 0; i < skin.numVertices(); ++i) {
-    const Vec3 p = skin.V.row(i);
-    const double r = std::hypot(p.y(), p.z() - z0);
-    if (r > 0.021) continue;
-    if (p.x() < 0.045)
-      vl.push_back({i, 0});
-    else if (p.x() > 0.155)
-      vl.push_back({i, 1});
-  }
-  MatX3 rest = skin.V;
-  if (!floating) rest.col(2).array() -= z0;  // fixed base sits at the origin
-  if (!floating) {
-    // Move the skin down to the fixed base at z = 0.
-    TetMesh s2 = skin;
-    s2.V = rest;
-    f.model.skin = fem::makeFemModel(s2, {mat}, {}, fo);
-  }
-  f.model.glue = cp::glueAtConfiguration(f.model.skeleton, f.q0, rest, vl);
-  f.model.contact.enabled = contact;
-  f.model.timestep_s = 0.005;
-  return f;
-}
-
-}  // namespace
+using skinbot::test::Fixture;
+using skinbot::test::legFixture;
 
 TEST(CoupledStep, GlueStaysExactAndMomentumIsConservedWithoutGravityOrContact) {
   Fixture f = legFixture(true, false, false);
@@ -360,4 +273,47 @@ TEST(Condensation, AffineMapsPredictTheLinearizedStep) {
   const Vec3 gravity = f.model.skin.total_mass_kg * f.model.skeleton.gravity_W;
   EXPECT_LT((glue_sum + gravity + fsum - inertial).norm(), 1e-6 * std::max(1.0, inertial.norm()))
       << "glue " << glue_sum.transpose() << " inertial " << inertial.transpose();
+}
+
+TEST(Condensation, PerPatchForcesAreTheWeightedPerVertexMaps) {
+  // Contact vertices in two patches with unequal weights: the per-patch maps equal the
+  // per-vertex maps times the spreading matrix W (f_vertex = W f_patch), and the constant
+  // parts agree; the per-vertex maps are checked against the stepped system above.
+  Fixture f = legFixture(true, true, false, 1e5);
+  std::vector<char> glued(f.model.skin.numVertices(), 0);
+  for (const auto& g : f.model.glue) glued[g.vertex] = 1;
+  std::vector<int> contact, selected;
+  for (int v = 0; v < f.model.skin.numVertices() && contact.size() < 6; ++v)
+    if (!glued[v] && v % 7 == 0) contact.push_back(v);
+  for (int v = 1; v < f.model.skin.numVertices() && selected.size() < 4; v += 11)
+    selected.push_back(v);
+  std::vector<cp::ContactGroup> groups(2);
+  groups[0].vertices = {contact[0], contact[1], contact[2]};
+  groups[0].weights = {0.5, 0.3, 0.2};
+  groups[1].vertices = {contact[3], contact[4], contact[5]};  // uniform
+  auto state = [&](cp::CoupledData& d) { d.v << 0.05, 0.0, -0.02, 0.1, 0.2, -0.05, 0.5; };
+  cp::CoupledData d1(f.model, f.q0), d2(f.model, f.q0);
+  state(d1), state(d2);
+  const cp::CondensedFrame pv = cp::condenseFrame(f.model, d1, contact, selected);
+  const cp::CondensedFrame pp = cp::condenseFrame(f.model, d2, groups, selected);
+  ASSERT_EQ(pp.DQ_f.cols(), 6);
+  MatX W = MatX::Zero(18, 6);
+  const double w[6] = {0.5, 0.3, 0.2, 1.0 / 3, 1.0 / 3, 1.0 / 3};
+  for (int k = 0; k < 6; ++k) W.block<3, 3>(3 * k, 3 * (k / 3)) = w[k] * Mat3::Identity();
+  auto near = [](const MatX& a, const MatX& b) {
+    return (a - b).norm() <= 1e-9 * std::max(1.0, b.norm());
+  };
+  EXPECT_TRUE(near(pp.DQ_f, pv.DQ_f * W));
+  EXPECT_TRUE(near(pp.X_f, pv.X_f * W));
+  EXPECT_TRUE(near(pp.L_f, pv.L_f * W));
+  EXPECT_TRUE(near(pp.DQ_tau, pv.DQ_tau));
+  EXPECT_TRUE(near(pp.dq0, pv.dq0));
+  EXPECT_TRUE(near(pp.x0, pv.x0));
+  EXPECT_TRUE(near(pp.l0, pv.l0));
+  EXPECT_GT(pp.DQ_f.norm(), 0.0);
+  // The pyramid basis spans the cone's edges: unit tangents orthogonal to the normal.
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(pp.pyramid_basis.col(k).norm(), 1.0, 1e-15);
+    EXPECT_NEAR(pp.pyramid_basis.col(k).dot(pp.pyramid_basis.col(4)), 0.0, 1e-15);
+  }
 }

@@ -29,9 +29,18 @@ struct CoupledStepReport {
   double glue_violation_max_m = 0;    ///< max |x_glue - (R(q+) r + t(q+))| after the step (m)
   double penetration_max_m = 0;  ///< max depth of a skin vertex below the ground after the step
   double residual_n = 0;         ///< last max |gradient| over free dofs (N)
-  double energy_j = 0;           ///< total mechanical energy after the step (J)
+  // Collisions (skin_collision.h) at the last Newton iterate.
+  int capsule_contacts = 0;        ///< skin vertices inside a capsule's r + margin
+  int self_contacts = 0;           ///< self-collision pairs closer than d_hat
+  int self_candidates = 0;         ///< self-collision candidate pairs of the step
+  double capsule_depth_max_m = 0;  ///< max depth of a skin vertex inside a capsule radius
+  double self_gap_min_m = 0;       ///< smallest active self-collision distance (m)
+  double energy_j = 0;             ///< total mechanical energy after the step (J)
   // Wall-clock breakdown (s).
+  /// assembly_s includes collision_s (penalty evaluations, the broad phase and the extended
+  /// pattern's set-up); factorization_s includes re-analyses after a self-collision pattern change.
   double assembly_s = 0, factorization_s = 0, solve_s = 0, skeleton_s = 0, total_s = 0;
+  double collision_s = 0;
 };
 
 struct CoupledData {
@@ -59,6 +68,10 @@ struct CoupledData {
   MatX Jg;                            ///< 3 #glue x nv: glue point Jacobian at q
   VecX phi0;                          ///< 3 #glue: glue points at q (m)
   Eigen::SparseMatrix<double> H;      ///< full skin Hessian (lower) of the incremental potential
+                                      ///< plus the collision penalties
+  Eigen::SparseMatrix<double> H_fem;  ///< FEM part of H when self-collision extends the pattern
+  SkinCollisionData collision;        ///< resolved collision sets, this step's candidates
+  CollisionStats collision_stats;     ///< at the last assembled iterate
   Eigen::SparseMatrix<double> Hff;    ///< H with constrained rows/cols replaced by identity
   linalg::SparseCholesky factor;
   VecX grad, y, y_trial, w, w_trial, dw, dy, z, g_w;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/types.h"
+#include "physics/coupling/skin_collision.h"
 #include "physics/fem/fem_model.h"
 #include "physics/multibody/model.h"
 
@@ -51,6 +52,9 @@ struct CoupledModel {
   std::vector<GlueVertex> glue;  ///< distinct skin vertices
   ContactSettings contact;
   ServoGains servo;
+  /// Skin-bracing capsules and skin self-collision by penalty forces (skin_collision.h);
+  /// default: none.
+  SkinCollisionSettings collision;
   bool saturate_torques = true;  ///< |tau_j| <= links[j+1].torque_limit_nm where that is > 0
   double timestep_s = 0.005;
 };

@@ -49,6 +49,12 @@ CoupledData::CoupledData(const CoupledModel& model, const VecX& q0)
       glue_row_of_dof[dof] = 3 * i + c;
     }
   constrained_dof = glue_dof;
+  {
+    std::vector<char> glue_vertex(static_cast<size_t>(model.skin.numVertices()), 0);
+    for (const GlueVertex& g : model.glue) glue_vertex[static_cast<size_t>(g.vertex)] = 1;
+    collision = makeSkinCollisionData(model.collision, model.skeleton, model.skin.numVertices(),
+                                      glue_vertex);
+  }
   Jg = MatX::Zero(3 * ng, nv);
   phi0 = VecX::Zero(3 * ng);
   H = model.skin.elastic.hessianPattern().pattern();
@@ -76,6 +82,11 @@ double totalEnergy(const CoupledModel& model, CoupledData& data) {
              mb::potentialEnergy(model.skeleton, data.mb, data.q);
   e += fem::kineticEnergy(model.skin, data.fem.v) + model.skin.elastic.value(data.fem.x) +
        fem::gravityPotential(model.skin, data.fem.x);
+  if (collisionsEnabled(model.collision)) {
+    mb::forwardKinematics(model.skeleton, data.mb, data.q);
+    e += skinCollisionPenalty(model.collision, model.skeleton, data.mb, data.collision, data.fem.x,
+                              {}, nullptr);
+  }
   return e;
 }
 
@@ -152,7 +163,7 @@ void setGlueDofs(const Ctx& c, const VecX& q_start, const VecX& w, VecX& y, bool
 /// identity), d.P (= H_FG Jg on free rows, zero elsewhere); returns Phi, and through the
 /// references the glue-row blocks and the free gradient and the max free residual.
 struct NewtonSystem {
-  double phi = 0, resid = 0;
+  double phi = 0, resid = 0, collision_s = 0;
   MatX PG;  ///< 3 #glue x nv: H_GG Jg
   VecX gG;  ///< 3 #glue: skin gradient at the glue dofs (= glue force on the skin)
   VecX gF;  ///< 3 #V: skin gradient with constrained dofs zeroed
@@ -164,12 +175,35 @@ NewtonSystem assembleNewtonSystem(const Ctx& c, const VecX& q_start, const Round
   const fem::FemModel& skin = c.m.skin;
   NewtonSystem ns;
   setGlueDofs(c, q_start, w, y, true);
-  const double e_skin = fem::incrementalPotentialGradientHessian(skin, d.fem, y, d.grad, &d.H);
+  const bool extended = c.m.collision.self_collision && d.collision.self_pattern.nonZeros() > 0;
+  double e_skin;
+  if (extended) {
+    if (d.H_fem.nonZeros() == 0) d.H_fem = skin.elastic.hessianPattern().pattern();
+    e_skin = fem::incrementalPotentialGradientHessian(skin, d.fem, y, d.grad, &d.H_fem);
+    d.H = d.H_fem + d.collision.self_pattern;  // union pattern, fixed within the step
+  } else {
+    const Eigen::SparseMatrix<double>& pat = skin.elastic.hessianPattern().pattern();
+    if (d.H.nonZeros() != pat.nonZeros()) d.H = pat;  // back from an extended pattern
+    e_skin = fem::incrementalPotentialGradientHessian(skin, d.fem, y, d.grad, &d.H);
+  }
   MatX Hs;
   const double phi_r = skeletonPotential(c, rs, w, &d.g_w, &Hs);
   ns.phi = e_skin + phi_r;
-  // P = H Jfull restricted: rows of every dof coupled to a glue dof (H symmetric, lower stored).
+  // P = H Jfull restricted: rows of every dof coupled to a glue dof (H symmetric, lower stored),
+  // plus the capsules' skin-skeleton cross terms.
   d.P.setZero();
+  if (collisionsEnabled(c.m.collision)) {
+    const double tc = nowSeconds();
+    CollisionDerivatives cd;
+    cd.grad_x = &d.grad;
+    cd.grad_w = &d.g_w;
+    cd.H_xx = &d.H;
+    cd.H_xw = &d.P;
+    cd.H_ww = &Hs;
+    ns.phi += skinCollisionPenalty(c.m.collision, c.m.skeleton, d.mb, d.collision, y, cd,
+                                   &d.collision_stats);
+    ns.collision_s = nowSeconds() - tc;
+  }
   const std::vector<int>& glue_row_of_dof = d.glue_row_of_dof;
   const auto& H = d.H;
   for (int col = 0; col < H.outerSize(); ++col) {
@@ -226,6 +260,15 @@ NewtonSystem assembleNewtonSystem(const Ctx& c, const VecX& q_start, const Round
   return ns;
 }
 
+/// Symbolic analysis on the first factorization and after a self-collision pattern change.
+void analyzeIfNeeded(CoupledData& d) {
+  if (!d.factor.analyzed() || d.collision.pattern_changed ||
+      d.factor.analyzedNonZeros() != d.Hff.nonZeros()) {
+    d.factor.analyze(d.Hff);
+    d.collision.pattern_changed = false;
+  }
+}
+
 struct NewtonResult {
   int iterations = 0;
   bool converged = false;
@@ -244,10 +287,29 @@ NewtonResult solveRound(const Ctx& c, const VecX& q_start, const RoundSetup& rs,
   // Imposed joints sit at their targets from the start.
   for (int j = 0; j < c.nj; ++j)
     if (rs.joint[j] == Dof::kImposed) w[c.base + j] = rs.joint_target_step[j];
+  const bool collide = collisionsEnabled(c.m.collision);
   auto totalPhi = [&](const VecX& ww, VecX& yy) {
     setGlueDofs(c, q_start, ww, yy, false);
-    const double e = fem::incrementalPotentialValue(skin, d.fem, yy);
+    double e = fem::incrementalPotentialValue(skin, d.fem, yy);
+    if (collide && std::isfinite(e)) {
+      const double tc = nowSeconds();
+      e += skinCollisionPenalty(c.m.collision, c.m.skeleton, d.mb, d.collision, yy, {}, nullptr);
+      rep.collision_s += nowSeconds() - tc;
+    }
     return std::isfinite(e) ? e + skeletonPotential(c, rs, ww, nullptr, nullptr) : e;
+  };
+  // Gradient refresh at the final iterate (for the force read-outs).
+  auto refreshGradient = [&]() {
+    setGlueDofs(c, q_start, w, y, true);
+    fem::incrementalPotentialGradientHessian(skin, d.fem, y, d.grad, nullptr);
+    skeletonPotential(c, rs, w, &d.g_w, nullptr);
+    if (collide) {
+      CollisionDerivatives cd;
+      cd.grad_x = &d.grad;
+      cd.grad_w = &d.g_w;
+      skinCollisionPenalty(c.m.collision, c.m.skeleton, d.mb, d.collision, y, cd,
+                           &d.collision_stats);
+    }
   };
   double weight = std::max(1.0, 9.81 * (c.m.skeleton.totalMass() + skin.total_mass_kg));
   // Forces balance to 1e-5 of the robot's weight (absolute tolerances stall at round-off).
@@ -262,6 +324,7 @@ NewtonResult solveRound(const Ctx& c, const VecX& q_start, const RoundSetup& rs,
     const VecX& gF = ns.gF;
     const VecX& gG = ns.gG;
     rep.assembly_s += nowSeconds() - t0;
+    rep.collision_s += ns.collision_s;
     if (!std::isfinite(resid))
       throwNumerical(what + ": non-finite gradient at Newton iteration " + std::to_string(it));
     if (resid <= force_tol) {
@@ -269,7 +332,7 @@ NewtonResult solveRound(const Ctx& c, const VecX& q_start, const RoundSetup& rs,
       break;
     }
     t0 = nowSeconds();
-    if (!d.factor.analyzed()) d.factor.analyze(d.Hff);
+    analyzeIfNeeded(d);
     d.factor.factorize(d.Hff);
     rep.factorization_s += nowSeconds() - t0;
     t0 = nowSeconds();
@@ -329,18 +392,11 @@ NewtonResult solveRound(const Ctx& c, const VecX& q_start, const RoundSetup& rs,
     ++res.iterations;
     if (alpha * std::max(d.dy.cwiseAbs().maxCoeff(), d.dw.cwiseAbs().maxCoeff()) <= step_tol) {
       res.converged = true;
-      // Refresh the gradient at the final iterate for the force read-out.
-      setGlueDofs(c, q_start, w, y, true);
-      fem::incrementalPotentialGradientHessian(skin, d.fem, y, d.grad, nullptr);
-      skeletonPotential(c, rs, w, &d.g_w, nullptr);
+      refreshGradient();  // the gradient at the final iterate, for the force read-out
       break;
     }
   }
-  if (!res.converged) {
-    setGlueDofs(c, q_start, w, y, true);
-    fem::incrementalPotentialGradientHessian(skin, d.fem, y, d.grad, nullptr);
-    skeletonPotential(c, rs, w, &d.g_w, nullptr);
-  }
+  if (!res.converged) refreshGradient();
   // g_w at the final iterate includes the skin's pull through the glue.
   VecX gG(3 * c.ng);
   for (int i = 0; i < c.ng; ++i)
@@ -433,6 +489,12 @@ CoupledStepReport coupledStep(const CoupledModel& m, CoupledData& d, const Actua
   // ---- skin terms (backward Euler) ----
   setSkinStepTerms(m, d, c.dt);
   fem::IncrementalPotentialTerms& T = d.fem.terms;
+  if (m.collision.self_collision) {
+    const double tc = nowSeconds();
+    updateSelfCollisionCandidates(m.collision, d.collision, d.fem.x, T.x_hat);
+    rep.collision_s += nowSeconds() - tc;
+    rep.assembly_s += nowSeconds() - tc;
+  }
   VecX base_force = m.skin.gravity_force_W;
   if (act.skin_force_n.size() != 0) {
     if (act.skin_force_n.size() != c.nx)
@@ -461,9 +523,10 @@ CoupledStepReport coupledStep(const CoupledModel& m, CoupledData& d, const Actua
     std::fill(d.contact_mode.begin(), d.contact_mode.end(), ContactMode::kFree);
   }
 
-  // Initial iterate: skeleton predictor w = dt v, skin at x_hat.
+  // Initial iterate: skeleton predictor w = dt v, skin at x_hat (at x_n, which is collision-
+  // free, when self-collision candidates exist: the predictor may have crossed a sheet).
   d.w = c.dt * d.v;
-  d.y = T.x_hat;
+  d.y = d.collision.self_pairs.empty() ? T.x_hat : d.fem.x;
   std::vector<Vec2> slide_dir(ncand, Vec2::Zero());
 
   try {
@@ -607,6 +670,11 @@ CoupledStepReport coupledStep(const CoupledModel& m, CoupledData& d, const Actua
     if (d.contact_mode[k] == ContactMode::kSlide) ++rep.slide_contacts;
     rep.contact_normal_force_n += d.contact_force[k].z();
   }
+  rep.capsule_contacts = d.collision_stats.capsule_active;
+  rep.self_contacts = d.collision_stats.self_active;
+  rep.self_candidates = static_cast<int>(d.collision.self_pairs.size());
+  rep.capsule_depth_max_m = d.collision_stats.capsule_depth_max_m;
+  rep.self_gap_min_m = d.collision_stats.self_gap_min_m;
   rep.energy_j = totalEnergy(m, d);
   rep.total_s = nowSeconds() - t_start;
   d.last = rep;
@@ -615,14 +683,30 @@ CoupledStepReport coupledStep(const CoupledModel& m, CoupledData& d, const Actua
 
 CondensedFrame condenseFrame(const CoupledModel& m, CoupledData& d, const std::vector<int>& contact,
                              const std::vector<int>& selected) {
+  std::vector<ContactGroup> groups(contact.size());
+  for (size_t k = 0; k < contact.size(); ++k) groups[k].vertices = {contact[k]};
+  return condenseFrame(m, d, groups, selected);
+}
+
+CondensedFrame condenseFrame(const CoupledModel& m, CoupledData& d,
+                             const std::vector<ContactGroup>& groups,
+                             const std::vector<int>& selected) {
   const double t_start = nowSeconds();
   const auto& sk = m.skeleton;
   const Ctx c = makeCtx(m, d);
-  for (int v : contact) {
-    if (v < 0 || v >= m.skin.numVertices())
-      throwBadInput("condenseFrame: contact vertex " + std::to_string(v) + " out of range");
-    if (d.glue_dof[static_cast<size_t>(3 * v)])
-      throwBadInput("condenseFrame: contact vertex " + std::to_string(v) + " is a glue vertex");
+  for (size_t k = 0; k < groups.size(); ++k) {
+    const ContactGroup& g = groups[k];
+    const std::string where = "condenseFrame: contact group " + std::to_string(k);
+    if (g.vertices.empty()) throwBadInput(where + " has no vertices");
+    if (!g.weights.empty() && g.weights.size() != g.vertices.size())
+      throwBadInput(where + " has " + std::to_string(g.weights.size()) + " weights for " +
+                    std::to_string(g.vertices.size()) + " vertices");
+    for (int v : g.vertices) {
+      if (v < 0 || v >= m.skin.numVertices())
+        throwBadInput(where + ": vertex " + std::to_string(v) + " out of range");
+      if (d.glue_dof[static_cast<size_t>(3 * v)])
+        throwBadInput(where + ": vertex " + std::to_string(v) + " is a glue vertex");
+    }
   }
   for (int v : selected)
     if (v < 0 || v >= m.skin.numVertices())
@@ -638,81 +722,116 @@ CondensedFrame condenseFrame(const CoupledModel& m, CoupledData& d, const std::v
   setSkinStepTerms(m, d, c.dt);
   const fem::IncrementalPotentialTerms& T = d.fem.terms;
   d.constrained_dof = d.glue_dof;
+  if (m.collision.self_collision)
+    updateSelfCollisionCandidates(m.collision, d.collision, d.fem.x, T.x_hat);
   VecX w = c.dt * d.v;
   VecX y = T.x_hat;
   NewtonSystem ns = assembleNewtonSystem(c, d.q, rs, w, y);
   cf.assembly_s = nowSeconds() - t0;
   t0 = nowSeconds();
-  if (!d.factor.analyzed()) d.factor.analyze(d.Hff);
+  analyzeIfNeeded(d);
   d.factor.factorize(d.Hff);
   cf.factorization_s = nowSeconds() - t0;
-  // One multi-column solve: [B | g_F | E_f] (nv + 1 + 3 #contact columns).
+  // One multi-column solve: [B | g_F | E_f] (nv + 1 + 3 #groups columns).
   t0 = nowSeconds();
-  const int nc = static_cast<int>(contact.size());
-  MatX rhs = MatX::Zero(c.nx, c.nv + 1 + 3 * nc);
+  const int nc = static_cast<int>(groups.size());
+  const int ncol = c.nv + 1 + 3 * nc;
+  MatX rhs = MatX::Zero(c.nx, ncol);
   rhs.leftCols(c.nv) = d.P;
   rhs.col(c.nv) = ns.gF;
-  for (int k = 0; k < nc; ++k)
-    for (int a = 0; a < 3; ++a)
-      rhs(3 * contact[static_cast<size_t>(k)] + a, c.nv + 1 + 3 * k + a) = 1.0;
+  for (int k = 0; k < nc; ++k) {
+    const ContactGroup& g = groups[static_cast<size_t>(k)];
+    for (size_t i = 0; i < g.vertices.size(); ++i) {
+      const double wi =
+          g.weights.empty() ? 1.0 / static_cast<double>(g.vertices.size()) : g.weights[i];
+      for (int a = 0; a < 3; ++a) rhs(3 * g.vertices[i] + a, c.nv + 1 + 3 * k + a) += wi;
+    }
+  }
   const MatX sol = d.factor.solve(rhs);
   cf.solve_s = nowSeconds() - t0;
-  const MatX Y = sol.leftCols(c.nv);
-  const VecX z = sol.col(c.nv);
-  const MatX Z = sol.rightCols(3 * nc);
-  const MatX Sc = d.S - d.P.transpose() * Y;
-  const Eigen::LDLT<MatX> ldlt(Sc);
-  // dw = Sc^-1 (-g_w + B^T z + E_tau tau - B^T Z f); dy_F = -z + Z f - Y dw.
-  MatX E_tau = MatX::Zero(c.nv, c.nj);
-  for (int j = 0; j < c.nj; ++j) E_tau(c.base + j, j) = 1.0;
-  const VecX dw0 = ldlt.solve(VecX(-d.g_w + d.P.transpose() * z));
-  const MatX DW_tau = ldlt.solve(E_tau);
-  const MatX DW_f = ldlt.solve(MatX(-d.P.transpose() * Z));
-  // Tangent step: dq = w + dw (w = dt v, the predictor).
-  cf.dq0 = w + dw0;
-  cf.DQ_tau = DW_tau;
-  cf.DQ_f = DW_f;
-  // Skin dofs: free ones from dy_F, glue ones from the glue Jacobian.
-  auto skinDelta = [&](const VecX& dw, const VecX& dyF) {
-    VecX dy = dyF;
-    const VecX dyg = d.Jg * dw;
-    for (int i = 0; i < c.ng; ++i)
-      dy.segment<3>(3 * m.glue[static_cast<size_t>(i)].vertex) = dyg.segment<3>(3 * i);
-    return dy;
-  };
-  const int ns_sel = static_cast<int>(selected.size());
-  cf.x0.resize(3 * ns_sel);
-  cf.X_tau.resize(3 * ns_sel, c.nj);
-  cf.X_f.resize(3 * ns_sel, 3 * nc);
-  const VecX dy0 = skinDelta(dw0, VecX(-z - Y * dw0));
-  for (int k = 0; k < ns_sel; ++k)
-    cf.x0.segment<3>(3 * k) = y.segment<3>(3 * selected[static_cast<size_t>(k)]) +
-                              dy0.segment<3>(3 * selected[static_cast<size_t>(k)]);
-  MatX DY_tau(c.nx, c.nj), DY_f(c.nx, 3 * nc);
-  for (int j = 0; j < c.nj; ++j) DY_tau.col(j) = skinDelta(DW_tau.col(j), VecX(-Y * DW_tau.col(j)));
-  for (int k = 0; k < 3 * nc; ++k)
-    DY_f.col(k) = skinDelta(DW_f.col(k), VecX(Z.col(k) - Y * DW_f.col(k)));
-  for (int k = 0; k < ns_sel; ++k) {
-    cf.X_tau.middleRows<3>(3 * k) = DY_tau.middleRows<3>(3 * selected[static_cast<size_t>(k)]);
-    cf.X_f.middleRows<3>(3 * k) = DY_f.middleRows<3>(3 * selected[static_cast<size_t>(k)]);
-  }
-  // Glue forces: lambda = g_G + (rows G of H) dy, linearized.
-  auto glueRows = [&](const MatX& dy) {
-    MatX out = MatX::Zero(3 * c.ng, dy.cols());
-    const std::vector<int>& row_of = d.glue_row_of_dof;
-    for (int col = 0; col < d.H.outerSize(); ++col)
-      for (Eigen::SparseMatrix<double>::InnerIterator it(d.H, col); it; ++it) {
-        const int row = static_cast<int>(it.row());
-        if (row_of[static_cast<size_t>(row)] >= 0)
-          out.row(row_of[static_cast<size_t>(row)]) += it.value() * dy.row(col);
-        if (row != col && row_of[static_cast<size_t>(col)] >= 0)
-          out.row(row_of[static_cast<size_t>(col)]) += it.value() * dy.row(row);
-      }
+  // B = P is non-zero only on the rows coupled to the skeleton (next to glue or capsule
+  // vertices): its products use those rows alone.
+  std::vector<int> prow;
+  for (int i = 0; i < c.nx; ++i)
+    if (d.P.row(i).cwiseAbs().maxCoeff() > 0) prow.push_back(i);
+  auto BtTimes = [&](const auto& X) {  // P^T X over the coupled rows
+    MatX out = MatX::Zero(c.nv, X.cols());
+    for (int i : prow) out.noalias() += d.P.row(i).transpose() * X.row(i);
     return out;
   };
-  cf.l0 = ns.gG + glueRows(dy0);
-  cf.L_tau = glueRows(DY_tau);
-  cf.L_f = glueRows(DY_f);
+  const auto Y = sol.leftCols(c.nv);
+  const auto z = sol.col(c.nv);
+  const auto Z = sol.rightCols(3 * nc);
+  const MatX Sc = d.S - BtTimes(Y);
+  const Eigen::LDLT<MatX> ldlt(Sc);
+  // dw = Sc^-1 (-g_w + B^T z + E_tau tau - B^T Z f); dy_F = -z + Z f - Y dw.
+  // Columns of the affine maps: [constant | tau (nj) | f (3 #groups)].
+  const int nm = 1 + c.nj + 3 * nc;
+  MatX Wr = MatX::Zero(c.nv, nm);
+  Wr.col(0) = -d.g_w + BtTimes(z);
+  for (int j = 0; j < c.nj; ++j) Wr(c.base + j, 1 + j) = 1.0;
+  if (nc > 0) Wr.rightCols(3 * nc) = -BtTimes(Z);
+  const MatX DW = ldlt.solve(Wr);
+  cf.dq0 = w + DW.col(0);  // tangent step: dq = w + dw (w = dt v, the predictor)
+  cf.DQ_tau = DW.middleCols(1, c.nj);
+  cf.DQ_f = DW.rightCols(3 * nc);
+  // Skin rows, only where needed: the selected vertices and the dofs next to glue dofs (for
+  // the glue forces). Free dofs: dy = [-z | 0 | Z] - Y DW; glue dofs: dy = Jg DW.
+  std::vector<char> need(static_cast<size_t>(c.nx), 0);
+  for (int v : selected)
+    for (int a = 0; a < 3; ++a) need[static_cast<size_t>(3 * v + a)] = 1;
+  const std::vector<int>& row_of = d.glue_row_of_dof;
+  for (int col = 0; col < d.H.outerSize(); ++col)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(d.H, col); it; ++it) {
+      const int row = static_cast<int>(it.row());
+      if (row_of[static_cast<size_t>(row)] >= 0 || row_of[static_cast<size_t>(col)] >= 0)
+        need[static_cast<size_t>(row)] = need[static_cast<size_t>(col)] = 1;
+    }
+  std::vector<int> pos(static_cast<size_t>(c.nx), -1);
+  std::vector<int> rows;
+  for (int i = 0; i < c.nx; ++i)
+    if (need[static_cast<size_t>(i)]) {
+      pos[static_cast<size_t>(i)] = static_cast<int>(rows.size());
+      rows.push_back(i);
+    }
+  MatX DY(static_cast<int>(rows.size()), nm);
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const int i = rows[r];
+    const int g = row_of[static_cast<size_t>(i)];
+    if (g >= 0) {
+      DY.row(static_cast<int>(r)) = d.Jg.row(g) * DW;
+    } else {
+      DY.row(static_cast<int>(r)) = -Y.row(i) * DW;
+      DY(static_cast<int>(r), 0) -= z[i];
+      if (nc > 0) DY.row(static_cast<int>(r)).tail(3 * nc) += Z.row(i);
+    }
+  }
+  const int ns_sel = static_cast<int>(selected.size());
+  MatX Xs(3 * ns_sel, nm);
+  for (int k = 0; k < ns_sel; ++k)
+    for (int a = 0; a < 3; ++a) {
+      const int i = 3 * selected[static_cast<size_t>(k)] + a;
+      Xs.row(3 * k + a) = DY.row(pos[static_cast<size_t>(i)]);
+      Xs(3 * k + a, 0) += y[i];
+    }
+  cf.x0 = Xs.col(0);
+  cf.X_tau = Xs.middleCols(1, c.nj);
+  cf.X_f = Xs.rightCols(3 * nc);
+  // Glue forces: lambda = g_G + (rows G of H) dy, linearized.
+  MatX L = MatX::Zero(3 * c.ng, nm);
+  for (int col = 0; col < d.H.outerSize(); ++col)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(d.H, col); it; ++it) {
+      const int row = static_cast<int>(it.row());
+      if (row_of[static_cast<size_t>(row)] >= 0)
+        L.row(row_of[static_cast<size_t>(row)]) +=
+            it.value() * DY.row(pos[static_cast<size_t>(col)]);
+      if (row != col && row_of[static_cast<size_t>(col)] >= 0)
+        L.row(row_of[static_cast<size_t>(col)]) +=
+            it.value() * DY.row(pos[static_cast<size_t>(row)]);
+    }
+  cf.l0 = ns.gG + L.col(0);
+  cf.L_tau = L.middleCols(1, c.nj);
+  cf.L_f = L.rightCols(3 * nc);
   cf.total_s = nowSeconds() - t_start;
   return cf;
 }
