@@ -1,7 +1,9 @@
 // skinbot's coupled step, side by side with bench_bullet_peer.cpp on the same meshes:
 //   BM_CoupledStep_leg_skinbot/E         = BM_CoupledStep_leg_bullet/E (sleeve, 2016 nodes)
 //   BM_CoupledStep_beetleSize_skinbot/E  = BM_CoupledStep_beetleSize_bullet/E (13776 nodes)
-//   BM_CoupledStep_beetle_skinbot/V      the beetle's own skin shell with V vertices, standing
+//   BM_CoupledStep_beetle_skinbot/V/C    the beetle's own skin shell with V vertices, standing;
+//                                        C: 0 no collisions, 1 capsules, 2 capsules + self
+//   BM_Condensation_beetle_skinbot/V/P   condensed frame, P: 0 per-vertex, 1 per-patch forces
 // Counters: per-step breakdown (assembly, factorization, solves, skeleton; ms), Newton
 // iterations, contact rounds, glue violation (m), penetration (m). Run on an idle machine:
 //   OPENBLAS_NUM_THREADS=2 build/tests/bench/bench_coupled --benchmark_counters_tabular=true
@@ -12,6 +14,8 @@
 #include "design/robot_spec.h"
 #include "peers/peer_meshes.h"
 #include "physics/coupling/coupled_step.h"
+#include "physics/multibody/data.h"
+#include "physics/multibody/forward_kinematics.h"
 #include "pipeline/skinned_robot.h"
 
 namespace {
@@ -76,12 +80,41 @@ void runLeg(benchmark::State& state, int n_around, int n_radial, int n_along) {
 void BM_CoupledStep_leg_skinbot(benchmark::State& state) { runLeg(state, 24, 3, 20); }
 void BM_CoupledStep_beetleSize_skinbot(benchmark::State& state) { runLeg(state, 56, 5, 40); }
 
+/// Capsules along every link's printed segment (startW..endW, radius = half the printed width),
+/// tested against the skin's inner surface; and/or self-collision of the outer surface.
+void addCollisions(pipeline::SkinnedRobot& sr, const design::RobotSpec& robot, int mode) {
+  if (mode <= 0) return;
+  cp::SkinCollisionSettings& c = sr.model.collision;
+  physics::multibody::Data mbd(sr.model.skeleton);
+  physics::multibody::forwardKinematics(sr.model.skeleton, mbd, sr.q0);
+  for (size_t i = 0; i < robot.links.size(); ++i) {
+    const design::SkeletonLink& l = robot.links[i];
+    if (!(l.length_m > 0) || !(l.width_m > 0)) continue;
+    cp::CapsuleCollider cap;
+    cap.link = static_cast<int>(i);
+    cap.p0_L = mbd.R_WL[i].transpose() * (l.startW() - mbd.p_WL[i]);
+    cap.p1_L = mbd.R_WL[i].transpose() * (l.endW() - mbd.p_WL[i]);
+    cap.radius_m = 0.5 * l.width_m;
+    c.capsules.push_back(cap);
+  }
+  const int n = sr.shell.surface_vertices;
+  for (int v = sr.shell.layers * n; v < (sr.shell.layers + 1) * n; ++v)
+    c.capsule_vertices.push_back(v);
+  if (mode >= 2) {
+    c.self_collision = true;
+    c.self_faces = sr.outer_faces;
+  }
+}
+
+/// Standing beetle held by its servos. Second argument: 0 no collisions, 1 skin-bracing
+/// capsules, 2 capsules + skin self-collision (counters: active pairs, collision ms).
 void BM_CoupledStep_beetle_skinbot(benchmark::State& state) {
   const design::RobotSpec robot =
       design::loadRobot(design::dataDir() / "robots" / "beetle" / "robot.toml");
   pipeline::SkinnedRobotOptions o;
   o.skin_vertices = static_cast<int>(state.range(0));
-  const pipeline::SkinnedRobot sr = pipeline::buildSkinnedRobot(robot, o);
+  pipeline::SkinnedRobot sr = pipeline::buildSkinnedRobot(robot, o);
+  addCollisions(sr, robot, static_cast<int>(state.range(1)));
   cp::CoupledData d(sr.model, sr.q0);
   cp::Actuation act;
   act.drive.assign(static_cast<size_t>(sr.model.skeleton.numJoints()), cp::JointDrive::kServo);
@@ -89,38 +122,72 @@ void BM_CoupledStep_beetle_skinbot(benchmark::State& state) {
   std::vector<cp::CoupledStepReport> reps;
   for (auto _ : state) reps.push_back(cp::coupledStep(sr.model, d, act));
   report(state, reps);
+  double col = 0, caps = 0, self = 0, cand = 0;
+  for (const auto& r : reps)
+    col += r.collision_s, caps += r.capsule_contacts, self += r.self_contacts,
+        cand += r.self_candidates;
+  const double n = std::max<double>(1.0, static_cast<double>(reps.size()));
+  state.counters["collision_ms"] = 1e3 * col / n;
+  state.counters["capsule_pairs"] = caps / n;
+  state.counters["self_pairs"] = self / n;
+  state.counters["self_candidates"] = cand / n;
   state.counters["nodes"] = sr.model.skin.numVertices();
 }
 
 /// The condensed frame of the standing beetle (contact forces on the sole vertices as
-/// variables) against one numeric factorization of the same skin matrix.
+/// variables) against one numeric factorization of the same skin matrix. Second argument:
+/// 0 per-vertex contact forces (every sole vertex below 1.5 mm), 1 per-patch (the 5 sole
+/// patches per foot, each patch force spread over its vertices by lumped mass).
 void BM_Condensation_beetle_skinbot(benchmark::State& state) {
   const design::RobotSpec robot =
       design::loadRobot(design::dataDir() / "robots" / "beetle" / "robot.toml");
   pipeline::SkinnedRobotOptions o;
   o.skin_vertices = static_cast<int>(state.range(0));
   const pipeline::SkinnedRobot sr = pipeline::buildSkinnedRobot(robot, o);
+  const bool per_patch = state.range(1) == 1;
   cp::CoupledData d(sr.model, sr.q0);
   std::vector<int> contact, selected;
-  for (int v : sr.model.contact.candidates)
-    if (sr.shell.tets.V(v, 2) < 1.5e-3) contact.push_back(v);
+  std::vector<cp::ContactGroup> groups;
+  if (per_patch) {
+    for (const auto& p : sr.soles) {
+      cp::ContactGroup g;
+      g.vertices = p.vertices;
+      double total = 0;
+      for (int v : p.vertices) total += sr.model.skin.vertex_mass_kg[v];
+      for (int v : p.vertices) g.weights.push_back(sr.model.skin.vertex_mass_kg[v] / total);
+      groups.push_back(g);
+    }
+  } else {
+    for (int v : sr.model.contact.candidates)
+      if (sr.shell.tets.V(v, 2) < 1.5e-3) contact.push_back(v);
+  }
   for (const auto& p : sr.soles) selected.push_back(p.vertices.front());
   double fact = 0, solve = 0, total = 0;
   int n = 0;
   for (auto _ : state) {
-    const cp::CondensedFrame cf = cp::condenseFrame(sr.model, d, contact, selected);
+    const cp::CondensedFrame cf = per_patch ? cp::condenseFrame(sr.model, d, groups, selected)
+                                            : cp::condenseFrame(sr.model, d, contact, selected);
     fact += cf.factorization_s, solve += cf.solve_s, total += cf.total_s, ++n;
   }
   state.counters["factorize_ms"] = 1e3 * fact / n;
   state.counters["solve_ms"] = 1e3 * solve / n;
   state.counters["condense_ms"] = 1e3 * total / n;
   state.counters["condense_per_factorization"] = total / fact;
-  state.counters["rhs"] = static_cast<double>(sr.model.skeleton.nv() + 1 + 3 * contact.size());
+  const double nf = per_patch ? groups.size() : contact.size();
+  state.counters["rhs"] = static_cast<double>(sr.model.skeleton.nv() + 1) + 3 * nf;
   state.counters["nodes"] = sr.model.skin.numVertices();
 }
 
-BENCHMARK(BM_Condensation_beetle_skinbot)->Arg(3000)->Unit(benchmark::kMillisecond)->Iterations(5);
-BENCHMARK(BM_Condensation_beetle_skinbot)->Arg(14152)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Condensation_beetle_skinbot)
+    ->Args({3000, 0})
+    ->Args({3000, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
+BENCHMARK(BM_Condensation_beetle_skinbot)
+    ->Args({14152, 0})
+    ->Args({14152, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 BENCHMARK(BM_CoupledStep_leg_skinbot)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(20);
 BENCHMARK(BM_CoupledStep_leg_skinbot)->Arg(90000000)->Unit(benchmark::kMillisecond)->Iterations(20);
 BENCHMARK(BM_CoupledStep_beetleSize_skinbot)
@@ -131,8 +198,18 @@ BENCHMARK(BM_CoupledStep_beetleSize_skinbot)
     ->Arg(90000000)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(5);
-BENCHMARK(BM_CoupledStep_beetle_skinbot)->Arg(3000)->Unit(benchmark::kMillisecond)->Iterations(10);
-BENCHMARK(BM_CoupledStep_beetle_skinbot)->Arg(14152)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_CoupledStep_beetle_skinbot)
+    ->Args({3000, 0})
+    ->Args({3000, 1})
+    ->Args({3000, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(10);
+BENCHMARK(BM_CoupledStep_beetle_skinbot)
+    ->Args({14152, 0})
+    ->Args({14152, 1})
+    ->Args({14152, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
 
 }  // namespace
 

@@ -16,6 +16,11 @@
 /// anchor, z on the ground), sliding ones held in z with Coulomb friction mu f_n against the
 /// slip, breaking ones released; at most contact.max_rounds re-solves. Friction is the exact
 /// Coulomb cone |f_t| <= mu f_n (not a polyhedral approximation).
+/// Collisions (model.collision, skin_collision.h): skin-bracing capsules and skin
+/// self-collision are penalty terms of Phi (value, gradient, PSD Hessian: implicit, and part of
+/// the condensation's matrices). With self-collision candidates the Newton iterate starts at
+/// x_n instead of x_hat (the predictor may have crossed a sheet), and the factorization is
+/// re-analyzed when the candidate set (the Hessian's pattern) changes between steps.
 #include "core/types.h"
 #include "physics/coupling/coupled_data.h"
 #include "physics/coupling/coupled_model.h"
