@@ -460,8 +460,9 @@ SkinBody foldedSkinBody(const mesh::ImplicitShape& shape, const RobotSpec& robot
   // kThicknessBlend outside it (so the inner surface does not step).
   constexpr double kThicknessBlend = 0.008;
   if (!thick.empty())
-    body.thickness_m_at = [thick, robot](const Vec3& p) {
-      const double dflt = defaultThickness(robot, p.z());
+    body.thickness_m_at = [thick, skin = robot.skin,
+                           zone = robot.foot_zone_height_m](const Vec3& p) {
+      const double dflt = skinThicknessAt(p.z(), skin, zone, SkinShellOptions{}.foot_blend_m);
       for (const FoldingGeometry& g : thick) {
         const Cyl c = cylindrical(g, p);
         const double r = std::max(g.surface_radius_m[0], g.surface_radius_m[1]);
