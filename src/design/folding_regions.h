@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/types.h"
+#include "design/folding_region_spec.h"
 #include "design/robot_spec.h"
 #include "design/skin_shell.h"
 #include "mesh/implicit_shape.h"
@@ -25,29 +26,6 @@ class ConfigSection;
 }
 
 namespace skinbot::design {
-
-/// One folding region at one joint. Widths are arc lengths (m) on the smooth surface.
-struct FoldingRegionSpec {
-  std::string joint;             ///< joint name, e.g. "front_left_ankle" (SkeletonLink::joint_name)
-  bool enabled = true;           ///< false: listed but not cut
-  double tooth_depth_m = 0.008;  ///< radial depth of each groove (m), (0, 0.05]
-  /// Width of a tooth (the ridge of full-height surface between two grooves, m). Down at the
-  /// groove bottom it must stay >= 2.4 x the shell thickness (checked), (0, 0.1].
-  double tooth_width_m = 0.016;
-  double gap_width_m = 0.010;         ///< width of a groove at mid-flank (m), > flank_width_m
-  double flank_width_m = 0.006;       ///< width of each smoothstep flank (m), (0, gap_width_m)
-  int tooth_count = 2;                ///< grooves on each bent side, [1, 12]
-  bool both_sides = true;             ///< grooves on both sides of the bend (joints bend both ways)
-  double axial_half_width_m = 0.015;  ///< grooves span |axial offset| <= this (m), > 0
-  double axial_fade_m = 0.006;        ///< depth fades to 0 over this much at the ends (m), > 0
-  /// Groove bottoms stay at least this far from the axis (room for the servo/bracing, m);
-  /// a region whose bottom would come closer is an error.
-  double clearance_radius_m = 0.012;
-  /// Shell thickness under the region (m); 0 = the skin's default there.
-  double shell_thickness_m = 0.0;
-  /// Refinement: edges in the region are split until <= min(tooth, gap width) / this.
-  double edges_per_width = 3.0;
-};
 
 /// The resolved geometry of one region (frames world, rest pose).
 struct FoldingGeometry {
@@ -88,7 +66,9 @@ struct FoldingReport {
 };
 
 /// The default regions of a robot: every joint whose template name is "ankle" (the seed
-/// paper's folding experiment drives an ankle to +-70 degrees), with default options.
+/// paper's folding experiment drives an ankle to +-70 degrees), with default options and
+/// shell_thickness_m = robot.skin.thickness_m (the ankle lies on the foot-zone boundary,
+/// where the 8 mm foot skin would not fit between 8 mm deep grooves).
 std::vector<FoldingRegionSpec> defaultFoldingRegions(const RobotSpec& robot);
 
 /// Resolves one region on the smooth surface `outer` (closed, outward, m): joint frame,
