@@ -34,6 +34,22 @@ int main(int argc, char** argv) {
       ->required();
   sim_cmd->add_option("--out", sim.out_dir, "run directory (default: runs/<scenario name>_sim)");
 
+  pipeline::DesignArgs design;
+  auto* design_cmd = app.add_subcommand(
+      "design", "design the skeleton, skin, parts and molds of a robot into a design directory");
+  design_cmd->add_option("robot", design.robot, "robot.toml, its folder, or a built-in robot name")
+      ->required();
+  design_cmd->add_option("--out", design.out_dir,
+                         "design directory (default: runs/<robot name>_design)");
+  design_cmd->add_option("--skin-vertices", design.skin_vertices,
+                         "target vertex count of the tetrahedral skin (default: the robot's)");
+  design_cmd->add_option("--clearance", design.clearance_m,
+                         "required skeleton-to-skin clearance in metres (default: the robot's)");
+  design_cmd->add_flag("--no-fabrication", design.no_fabrication, "skip skin pieces and molds");
+  design_cmd->add_flag("--no-report", design.no_report, "skip renders and the PDF report");
+  design_cmd->add_flag("--strict-clearance", design.strict_clearance,
+                       "exit 1 when the skeleton does not keep the required clearance");
+
   pipeline::ShapeArgs shape;
   auto* shape_cmd =
       app.add_subcommand("shape", "mesh a robot's implicit body shape into its body mesh file");
@@ -75,6 +91,7 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) return pipeline::runCommand(run);
     if (*sim_cmd) return pipeline::simulateCommand(sim);
+    if (*design_cmd) return pipeline::designCommand(design);
     if (*shape_cmd) return pipeline::shapeCommand(shape);
     if (*check_cmd) return pipeline::checkMeshCommand(check);
     if (*urdf_cmd) return pipeline::urdfCommand(urdf);

@@ -9,11 +9,14 @@
 
 #include "core/build_config.h"
 #include "core/error.h"
+#include "design/folding_regions.h"
 #include "design/skeletal_line.h"
 #include "design/template_embedding.h"
 #include "io/config.h"
 #include "io/mesh_io.h"
 #include "mesh/mesh_check.h"
+#include "mesh/mesh_frame.h"
+#include "mesh/mesh_repair.h"
 
 namespace skinbot::design {
 namespace fs = std::filesystem;
@@ -102,21 +105,34 @@ Vec3 axisVector(const std::string& a) {
   return v;
 }
 
-/// Reads the body mesh in metres in the world frame. With up_axis/forward_axis given the
-/// mesh is rotated (forward -> +x, up -> +z, y = z x x), scaled (length_m along x, or
-/// scale), centred on its bounding box in x and y and dropped onto z = 0; otherwise it is
-/// only scaled (built-in bodies are stored in the world frame). This minimal placement is
-/// the stand-in for mesh_frame's intake (toWorldFrame), which will replace it here.
+/// Reads the body mesh through the intake (repairs what it can, explains what it cannot)
+/// and brings it into the world frame in metres. With up_axis/forward_axis given the mesh
+/// is rotated (forward -> +x, up -> +z, y = z x x), scaled (length_m along x, or scale),
+/// centred on its bounding box in x and y and dropped onto z = 0 (mesh_frame's
+/// toWorldFrame); otherwise it is only scaled (built-in bodies are stored in the world frame).
 TriMesh placeBodyMesh(BodySpec& body) {
   TriMesh m = io::readMesh(body.mesh, 1.0);
+  body.intake = mesh::intakeMesh(m, mesh::IntakeOptions{}, body.mesh.string());
   const bool place = body.up_axis.has_value();
+  char buf[160];
   if (place) {
-    const Vec3 f = axisVector(*body.forward_axis), u = axisVector(*body.up_axis);
-    Mat3 R;
-    R.row(0) = f.transpose();
-    R.row(1) = u.cross(f).transpose();
-    R.row(2) = u.transpose();
-    m.V = (m.V * R.transpose()).eval();
+    mesh::MeshPlacement p;
+    p.up_axis = *body.up_axis;
+    p.forward_axis = *body.forward_axis;
+    if (body.length_m) {
+      p.length_m = *body.length_m;
+    } else {
+      p.scale = body.scale;
+    }
+    const Mat3 R = mesh::placementRotation(p);
+    TriMesh w = mesh::toWorldFrame(m, p);
+    const double ext = (m.V * R.transpose()).col(0).maxCoeff() - (m.V * R.transpose()).col(0).minCoeff();
+    if (body.length_m) body.scale = *body.length_m / ext;
+    body.offset_m = w.V.row(0).transpose() - body.scale * R * m.V.row(0).transpose();
+    std::snprintf(buf, sizeof buf, "with up %s, forward %s, %.6g m per mesh unit",
+                  body.up_axis->c_str(), body.forward_axis->c_str(), body.scale);
+    body.placement_text = buf;
+    return w;
   }
   if (body.length_m) {
     const double ext = m.V.col(0).maxCoeff() - m.V.col(0).minCoeff();
@@ -125,12 +141,9 @@ TriMesh placeBodyMesh(BodySpec& body) {
   }
   m.V *= body.scale;
   body.offset_m = Vec3::Zero();
-  if (place) {
-    body.offset_m =
-        Vec3(-0.5 * (m.V.col(0).maxCoeff() + m.V.col(0).minCoeff()),
-             -0.5 * (m.V.col(1).maxCoeff() + m.V.col(1).minCoeff()), -m.V.col(2).minCoeff());
-    m.V.rowwise() += body.offset_m.transpose();
-  }
+  std::snprintf(buf, sizeof buf, "as stored (its own axes are the robot's), %.6g m per mesh unit",
+                body.scale);
+  body.placement_text = buf;
   return m;
 }
 
@@ -270,7 +283,15 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
     sr.finish();
     r.skin.soft_regions.push_back(reg);
   }
+  r.skin.folding_regions = readFoldingRegions(skin);
   skin.finish();
+
+  // ---- design options ----
+  if (root.has("design")) {
+    const ConfigSection ds = root.section("design");
+    r.design_clearance_m = ds.number("clearance_m", 0.0, 0.05, r.design_clearance_m);
+    ds.finish();
+  }
 
   // ---- mass budget ----
   const ConfigSection mass = root.section("mass");

@@ -12,8 +12,10 @@
 #include <vector>
 
 #include "core/types.h"
+#include "design/folding_region_spec.h"
 #include "design/skeletal_line.h"
 #include "design/skeleton_template.h"
+#include "mesh/mesh_repair.h"
 #include "mesh/tri_mesh.h"
 #include "physics/multibody/model.h"
 
@@ -45,6 +47,8 @@ struct SkinSpec {
   double thickness_m = 0.004;         ///< shell thickness
   double foot_thickness_m = 0.008;    ///< shell thickness at the feet
   std::vector<SoftRegion> soft_regions;
+  /// Gear-teeth folding regions at joints (`[[skin.folding_region]]`), cut before hollowing.
+  std::vector<FoldingRegionSpec> folding_regions;
   int tet_mesh_vertices = 14000;  ///< target vertex count of the tetrahedral skin, [200, 500000]
 };
 
@@ -90,6 +94,10 @@ struct BodySpec {
   /// Translation applied to the scaled (and rotated) mesh (m): the placement's centring
   /// and ground drop, and the embedding's move of the torso centre to x = y = 0.
   Vec3 offset_m = Vec3::Zero();
+  /// What the mesh intake repaired (set when the mesh was loaded).
+  std::optional<mesh::IntakeReport> intake;
+  /// How the mesh was placed in the world frame, in words (for the report).
+  std::string placement_text;
 };
 
 /// What the skeleton embedding did (robots with `[skeleton] embed = "auto"`).
@@ -116,6 +124,9 @@ struct RobotSpec {
   double foot_zone_height_m = 0;     ///< below this height the skin is foot_thickness_m thick
   std::vector<SkeletonLink> links;   ///< parents before children; links[0] is the torso
   std::optional<EmbeddingReport> embedding;  ///< set when the skeleton was embedded
+  /// Required gap between the skeleton's parts and the skin's inner surface (m, [0, 0.05]);
+  /// `[design] clearance_m`, default 2 mm.
+  double design_clearance_m = 0.002;
 
   [[nodiscard]] int numMotorJoints() const;
   [[nodiscard]] int linkIndex(const std::string& name) const;  ///< -1 if absent

@@ -1,0 +1,222 @@
+#include "design/design_robot.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "design/body_shape.h"
+#include "mesh/mesh_check.h"
+#include "mesh/mesh_distance.h"
+#include "mesh/remesh.h"
+#include "mesh/remesh_implicit.h"
+
+namespace skinbot::design {
+
+namespace {
+
+std::string fmt(double v, int prec = 3) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", prec, v);
+  return b;
+}
+
+/// The skin's outer surface at about `surface_vertices` vertices and the SkinBody under it.
+void buildOuterSurface(const RobotSpec& robot, int surface_vertices, DesignedRobot& out,
+                       std::unique_ptr<BodyShape>& shape,
+                       std::shared_ptr<mesh::MeshDistance>& body_distance) {
+  if (robot.body.shape) {
+    shape = std::make_unique<BodyShape>(loadBodyShape(*robot.body.shape, robot));
+    mesh::RemeshOptions ro;
+    ro.target_vertices = surface_vertices;
+    ro.target_edge_length_m = 0.012;
+    out.smooth_surface = mesh::remeshImplicit(shape->shape, ro);
+  } else {
+    // A mesh body: isotropic remeshing to the resolution (faces = 2 V - 4 for genus 0).
+    out.smooth_surface = mesh::remeshToFaceCount(robot.body_mesh, 2 * surface_vertices - 4);
+    body_distance = std::make_shared<mesh::MeshDistance>(robot.body_mesh);
+  }
+  const mesh::MeshReport rep = mesh::checkMesh(out.smooth_surface);
+  if (!rep.watertight())
+    throwNumerical("design: the skin's outer surface of robot '" + robot.name +
+                   "' is not watertight after remeshing (" +
+                   std::to_string(rep.boundary_edges) + " boundary edges, " +
+                   std::to_string(rep.nonmanifold_edges) + " non-manifold edges)");
+}
+
+/// Replaces the links' box-estimate masses by the parts' mass properties, and the payload
+/// (the balance to the declared weight, carried in the torso) by what is left after the
+/// parts and the skin shell.
+void applyPartMasses(DesignedRobot& d) {
+  RobotSpec& r = d.robot;
+  double skeleton = 0;
+  for (size_t i = 0; i < r.links.size(); ++i) {
+    SkeletonLink& l = r.links[i];
+    const LinkMassProperties& m = d.links[i].mass;
+    l.mass_kg = m.total.mass_kg;
+    l.p_WCom = m.total.p_WCom;
+    l.I_Com_W = m.total.I_Com_W;
+    l.printed_mass_kg = m.printed.mass_kg + m.bracing.mass_kg;
+    l.motor_mass_kg = m.motors.mass_kg;
+    l.payload_mass_kg = 0;
+    skeleton += m.total.mass_kg;
+  }
+  d.skeleton_mass_kg = skeleton;
+  d.skin_mass_kg = d.shell.quality.mass_kg;
+  const double payload = r.total_mass_kg - skeleton - d.skin_mass_kg;
+  if (payload < 0) {
+    d.warnings.push_back("the parts (" + fmt(skeleton) + " kg) and the skin (" +
+                         fmt(d.skin_mass_kg) + " kg) weigh more than the declared total of " +
+                         fmt(r.total_mass_kg) + " kg ([mass] total_kg); no payload is added");
+    d.payload_kg = 0;
+  } else if (payload > 0) {
+    // The payload (controller board, battery) as a box at the torso centre, 60 % of its size.
+    SkeletonLink& t = r.links[0];
+    MassProperties torso;
+    torso.mass_kg = t.mass_kg;
+    torso.p_WCom = t.p_WCom;
+    torso.I_Com_W = t.I_Com_W;
+    const double lx = 0.6 * t.length_m, ly = 0.6 * t.width_m, lz = 0.6 * t.height_m;
+    const MassProperties box =
+        boxMassProperties(payload, Vec3(lx, ly, lz), Mat3::Identity(), t.midW());
+    const MassProperties sum = combineMassProperties(torso, box);
+    t.mass_kg = sum.mass_kg;
+    t.p_WCom = sum.p_WCom;
+    t.I_Com_W = sum.I_Com_W;
+    t.payload_mass_kg = payload;
+    d.payload_kg = payload;
+  }
+  d.weight_kg = skeleton + d.skin_mass_kg + d.payload_kg;
+}
+
+}  // namespace
+
+DesignedRobot designRobot(const RobotSpec& robot, const DesignOptions& opt) {
+  const int skin_vertices = opt.skin_vertices > 0 ? opt.skin_vertices : robot.skin.tet_mesh_vertices;
+  if (skin_vertices < 200 || skin_vertices > 500000)
+    throwBadInput("design: skin vertices must be in [200, 500000], got " +
+                  std::to_string(skin_vertices));
+  const double clearance = opt.clearance_m.value_or(robot.design_clearance_m);
+  if (!(clearance >= 0)) throwBadInput("design: the clearance must be >= 0 m");
+  if (robot.body_mesh.numFaces() == 0)
+    throwBadInput("design: robot '" + robot.name + "' has no body mesh loaded");
+
+  DesignedRobot d;
+  d.robot = robot;
+
+  if (opt.skeletal_line) {
+    ScopedStage st(d.times, "skeletal_line");
+    d.skeletal_line = extractSkeletalLine(robot.body_mesh);
+  }
+
+  std::unique_ptr<BodyShape> shape;
+  std::shared_ptr<mesh::MeshDistance> body_distance;
+  {
+    ScopedStage st(d.times, "surface");
+    buildOuterSurface(robot, skin_vertices / 2, d, shape, body_distance);
+  }
+
+  SkinBody body;
+  {
+    ScopedStage st(d.times, "folding");
+    if (!robot.skin.folding_regions.empty()) {
+      d.outer_surface = applyFoldingRegions(d.smooth_surface, robot, robot.skin.folding_regions,
+                                            &d.folding);
+    } else {
+      d.outer_surface = d.smooth_surface;
+    }
+    if (shape) {
+      body = robot.skin.folding_regions.empty()
+                 ? skinBodyFromShape(shape->shape, robot.skin)
+                 : foldedSkinBody(shape->shape, robot, d.outer_surface, d.folding);
+    } else {
+      body.field = [body_distance](const Vec3& p) { return body_distance->signedDistance(p); };
+      if (!robot.skin.folding_regions.empty()) {
+        body.skip_medial_clamp.assign(static_cast<size_t>(d.outer_surface.numVertices()), 0);
+        for (const auto& j : d.folding.joints)
+          for (int v : j.vertices) body.skip_medial_clamp[static_cast<size_t>(v)] = 1;
+      }
+    }
+  }
+
+  {
+    ScopedStage st(d.times, "skin_shell");
+    d.shell = buildSkinShell(d.outer_surface, body, robot.skin, robot.foot_zone_height_m);
+    if (!robot.skin.folding_regions.empty()) measureFoldingShell(d.shell, d.folding);
+  }
+
+  {
+    ScopedStage st(d.times, "glue");
+    d.glue = findGlueVertices(d.shell, robot, opt.glue);
+    d.skinning = nearestLinkPerVertex(d.shell.tets.V, robot);
+    d.soles = findSolePatches(d.outer_surface, robot);
+  }
+
+  TriMesh hollow;
+  {
+    ScopedStage st(d.times, "parts");
+    hollow = skinInnerSolid(d.shell);
+    const std::vector<LinkPart> parts = buildLinkParts(robot, opt.parts);
+    d.links.resize(robot.links.size());
+    std::vector<std::vector<Vec3>> glue_points(robot.links.size());
+    for (const auto& g : d.glue.vertices)
+      glue_points[static_cast<size_t>(g.link)].emplace_back(d.shell.tets.V.row(g.skin_vertex));
+    for (size_t i = 0; i < robot.links.size(); ++i) {
+      d.links[i].part = parts[i];
+      if (!glue_points[i].empty())
+        d.links[i].bracing =
+            buildBracingUnit(robot, static_cast<int>(i), parts[i], hollow, glue_points[i],
+                             opt.glue.band_start, opt.glue.band_end, opt.bracing);
+    }
+  }
+
+  {
+    ScopedStage st(d.times, "mass");
+    const LinkMassOptions mo = linkMassOptionsFor(robot, opt.parts);
+    for (size_t i = 0; i < robot.links.size(); ++i) {
+      const BracingUnit* b = d.links[i].bracing ? &*d.links[i].bracing : nullptr;
+      d.links[i].mass = computeLinkMass(robot.links[i], d.links[i].part, b, robot.motor, mo);
+    }
+    applyPartMasses(d);
+    std::vector<LinkPart> parts;
+    std::vector<BracingUnit> bracings;
+    for (const auto& l : d.links) {
+      parts.push_back(l.part);
+      if (l.bracing) bracings.push_back(*l.bracing);
+    }
+    d.bom = buildBillOfMaterials(d.robot, parts, bracings, mo);
+  }
+
+  {
+    ScopedStage st(d.times, "clearance");
+    std::vector<NamedPart> parts;
+    for (size_t i = 0; i < robot.links.size(); ++i) {
+      const auto& l = d.links[i];
+      parts.push_back({l.part.link_name, l.part.link_name, l.part.mesh_W});
+      for (const auto& bay : l.part.bays)
+        parts.push_back({bay.joint_name + " servo", l.part.link_name, bay.servo.mesh()});
+    }
+    d.clearance = skeletonClearance(hollow, parts, clearance, opt.clearance_spacing_m);
+    if (!d.clearance.ok()) {
+      const auto& w = d.clearance.parts[static_cast<size_t>(d.clearance.worst_part)];
+      d.warnings.push_back("skeleton clearance " + fmt(1e3 * d.clearance.min_clearance_m, 1) +
+                           " mm < required " + fmt(1e3 * clearance, 1) + " mm at '" + w.name +
+                           "' near (" + fmt(w.p_W.x()) + ", " + fmt(w.p_W.y()) + ", " +
+                           fmt(w.p_W.z()) + ") m");
+    }
+  }
+
+  if (opt.fabrication) {
+    {
+      ScopedStage st(d.times, "pieces");
+      d.pieces = fabrication::splitSkinPieces(d.shell, robot);
+    }
+    ScopedStage st(d.times, "molds");
+    for (const auto& p : d.pieces) d.molds.push_back(fabrication::buildSkinMold(p));
+  }
+  for (const auto& w : d.warnings) log::warn("design: " + w);
+  return d;
+}
+
+}  // namespace skinbot::design

@@ -1,0 +1,392 @@
+#include "pipeline/design_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <memory>
+
+#include "core/log.h"
+#include "design/skin_cross_section.h"
+#include "mesh/mesh_check.h"
+#include "pipeline/robot_summary.h"
+#include "report/cross_section_image.h"
+#include "report/design_scenes.h"
+#include "report/image.h"
+#include "report/pdf/pdf_writer.h"
+#include "report/plot/line_plot.h"
+#include "report/render/renderer.h"
+#include "report/robot_scene.h"
+
+namespace skinbot::pipeline {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+double rnd(double x, int digits) {
+  const double f = std::pow(10.0, digits);
+  return std::round(x * f) / f;
+}
+
+std::string fmt(double v, int prec) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", prec, v);
+  return b;
+}
+
+std::string vec(const Vec3& p, int prec = 3) {
+  return fmt(p.x(), prec) + ", " + fmt(p.y(), prec) + ", " + fmt(p.z(), prec);
+}
+
+std::string today() {
+  std::time_t t = std::time(nullptr);
+  if (const char* e = std::getenv("SOURCE_DATE_EPOCH"); e && *e)
+    t = static_cast<std::time_t>(std::atoll(e));
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d", std::gmtime(&t));
+  return buf;
+}
+
+int totalDihedrals(const design::SkinShellQuality& q) {
+  int n = 0;
+  for (int c : q.dihedral_histogram) n += c;
+  return n;
+}
+
+}  // namespace
+
+json designSummary(const design::DesignedRobot& d) {
+  const design::RobotSpec& r = d.robot;
+  json j = robotSummary(r, mesh::checkMesh(r.body_mesh));
+  const auto& q = d.shell.quality;
+  j["joints"] = r.numMotorJoints();
+  j["skin_vertices"] = d.shell.tets.numVertices();
+  j["skin_tets"] = d.shell.tets.numTets();
+  j["skin_surface_vertices"] = d.shell.surface_vertices;
+  j["glue_vertices"] = static_cast<int>(d.glue.vertices.size());
+  json glue_per_link = json::object();
+  for (size_t i = 0; i < r.links.size(); ++i)
+    glue_per_link[r.links[i].name] = d.glue.count_per_link[i];
+  j["glue_vertices_per_link"] = glue_per_link;
+  j["sole_patches"] = static_cast<int>(d.soles.size());
+  j["weight_kg"] = rnd(d.weight_kg, 4);
+  j["skin_mass_kg"] = rnd(d.skin_mass_kg, 4);
+  j["skin_mass_method"] = "tetrahedral shell volume x rubber density";
+  j["skeleton_mass_kg"] = rnd(d.skeleton_mass_kg, 4);
+  j["payload_kg"] = rnd(d.payload_kg, 4);
+  double printed = 0, motors = 0, bracing = 0, screws = 0;
+  for (const auto& l : d.links) {
+    printed += l.mass.printed.mass_kg;
+    motors += l.mass.motors.mass_kg;
+    bracing += l.mass.bracing.mass_kg;
+    screws += l.mass.screws.mass_kg;
+  }
+  j["mass_breakdown_kg"] = {{"printed_parts", rnd(printed, 4)}, {"servos", rnd(motors, 4)},
+                            {"bracing_units", rnd(bracing, 4)}, {"screws", rnd(screws, 4)},
+                            {"skin", rnd(d.skin_mass_kg, 4)},  {"payload", rnd(d.payload_kg, 4)}};
+  j["skin_volume_m3"] = q.volume_m3;
+  j["min_dihedral_deg"] = rnd(q.min_dihedral_deg, 2);
+  j["max_dihedral_deg"] = rnd(q.max_dihedral_deg, 2);
+  j["inverted_tets"] = q.inverted_final;
+  json hist = json::array();
+  for (int c : q.dihedral_histogram) hist.push_back(c);
+  j["dihedral_histogram_10deg"] = hist;
+  j["skin_thickness_range_m"] = {rnd(q.min_thickness_m, 5), rnd(q.max_thickness_m, 5)};
+  j["min_clearance_m"] = rnd(d.clearance.min_clearance_m, 5);
+  j["required_clearance_m"] = d.clearance.required_m;
+  j["clearance_ok"] = d.clearance.ok();
+  if (d.clearance.worst_part >= 0) {
+    const auto& w = d.clearance.parts[static_cast<size_t>(d.clearance.worst_part)];
+    j["min_clearance_at"] = {{"part", w.name}, {"link", w.link},
+                             {"p_W_m", {rnd(w.p_W.x(), 4), rnd(w.p_W.y(), 4), rnd(w.p_W.z(), 4)}}};
+  }
+  json folds = json::array();
+  for (const auto& f : d.folding.joints)
+    folds.push_back({{"joint", f.joint},
+                     {"grooves_cut", f.grooves_cut},
+                     {"grooves_planned", f.grooves_planned},
+                     {"depth_m", rnd(f.max_depth_m, 5)},
+                     {"area_added_m2", rnd(f.area_added_m2, 7)},
+                     {"min_thickness_m", rnd(f.min_thickness_m, 5)}});
+  j["folding_regions"] = folds;
+  j["skin_pieces"] = static_cast<int>(d.pieces.size());
+  j["mold_parts"] = static_cast<int>(3 * d.molds.size());
+  json links = json::array();
+  for (size_t i = 0; i < r.links.size(); ++i) {
+    const auto& l = r.links[i];
+    const auto& m = d.links[i].mass;
+    json I = json::array();
+    for (int a = 0; a < 3; ++a)
+      I.push_back({rnd(l.I_Com_W(a, 0), 9), rnd(l.I_Com_W(a, 1), 9), rnd(l.I_Com_W(a, 2), 9)});
+    links.push_back({{"name", l.name},
+                     {"mass_kg", rnd(l.mass_kg, 5)},
+                     {"printed_kg", rnd(m.printed.mass_kg, 5)},
+                     {"servos_kg", rnd(m.motors.mass_kg, 5)},
+                     {"bracing_kg", rnd(m.bracing.mass_kg, 5)},
+                     {"screws_kg", rnd(m.screws.mass_kg, 5)},
+                     {"payload_kg", rnd(l.payload_mass_kg, 5)},
+                     {"com_W_m", {rnd(l.p_WCom.x(), 5), rnd(l.p_WCom.y(), 5), rnd(l.p_WCom.z(), 5)}},
+                     {"inertia_com_W_kgm2", I},
+                     {"glue_vertices", d.glue.count_per_link[i]}});
+  }
+  j["link_mass_properties"] = links;
+  json bom = json::array();
+  for (const auto& b : d.bom.rows)
+    bom.push_back({{"item", b.item}, {"quantity", b.quantity}, {"material", b.material},
+                   {"unit_mass_kg", rnd(b.unit_mass_kg, 5)},
+                   {"unit_volume_cm3", rnd(b.unit_volume_m3 * 1e6, 2)}, {"notes", b.notes}});
+  j["bom"] = bom;
+  if (d.skeletal_line) {
+    const auto& s = *d.skeletal_line;
+    json br = json::array({"torso", "front_left", "front_right", "rear_left", "rear_right"});
+    if (s.head) br.push_back("head");
+    if (s.tail) br.push_back("tail");
+    j["skeletal_line"] = {{"nodes", static_cast<int>(s.nodes.rows())},
+                          {"remeshed_faces", s.remeshed_faces},
+                          {"torso_length_m", rnd(s.torso.length(), 4)},
+                          {"branches", br}};
+  }
+  j["warnings"] = d.warnings;
+  return j;
+}
+
+void writeDesignReport(const design::DesignedRobot& d, const json& summary,
+                       const fs::path& out_dir, const fs::path& pdf, const StageTimes& times) {
+  const design::RobotSpec& r = d.robot;
+  report::render::RenderOptions ro;
+  ro.width = 1280;
+  ro.height = 720;
+  report::render::Renderer renderer(ro);
+  const double aspect = static_cast<double>(ro.width) / ro.height;
+  auto render = [&](const report::render::Scene& scene, const std::string& name,
+                    std::optional<report::render::Camera> cam = std::nullopt) {
+    const auto c = cam ? *cam
+                       : report::render::cameraPreset(report::render::CameraPreset::kPerspective,
+                                                      report::render::sceneBounds(scene), aspect);
+    const std::string rel = "renders/" + name + ".png";
+    report::writePng(out_dir / rel, renderer.render(scene, c));
+    return rel;
+  };
+  const auto body = std::make_shared<const TriMesh>(r.body_mesh);
+  const auto skin = std::make_shared<const TriMesh>(d.outer_surface);
+
+  json dd;
+  // Intake and skeletal line.
+  if (r.body.intake) {
+    const auto& in = *r.body.intake;
+    dd["intake"] = {{"source", in.source},
+                    {"input_vertices", in.input_vertices},
+                    {"input_faces", in.input_faces},
+                    {"seconds", rnd(in.seconds, 2)},
+                    {"placement", r.body.placement_text},
+                    {"lines", in.lines()}};
+  }
+  if (d.skeletal_line) {
+    json s = summary["skeletal_line"];
+    std::string names;
+    for (const auto& b : s["branches"]) names += (names.empty() ? "" : ", ") + b.get<std::string>();
+    s["branch_count"] = s["branches"].size();
+    s["branch_names"] = names;
+    s["embedded"] = r.embedding.has_value();
+    s["image"] = render(report::skeletalLineScene(r, body, *d.skeletal_line), "skeletal_line");
+    s["fit_image"] = render(report::partsScene(d, skin), "skeleton_in_skin");
+    dd["skeletal_line"] = s;
+  }
+  {
+    json c;
+    c["min_mm"] = rnd(1e3 * d.clearance.min_clearance_m, 2);
+    c["required_mm"] = rnd(1e3 * d.clearance.required_m, 2);
+    c["ok"] = d.clearance.ok();
+    if (d.clearance.worst_part >= 0) {
+      const auto& w = d.clearance.parts[static_cast<size_t>(d.clearance.worst_part)];
+      c["part"] = w.name;
+      c["where"] = vec(w.p_W);
+    }
+    // Parts sorted from the tightest, at most 12 rows.
+    std::vector<design::ClearanceReport::PartClearance> ps = d.clearance.parts;
+    std::stable_sort(ps.begin(), ps.end(),
+                     [](const auto& a, const auto& b) { return a.min_clearance_m < b.min_clearance_m; });
+    json rows = json::array();
+    for (size_t i = 0; i < ps.size() && i < 12; ++i)
+      rows.push_back({{"name", ps[i].name}, {"link", ps[i].link},
+                      {"min_mm", rnd(1e3 * ps[i].min_clearance_m, 2)}});
+    c["parts"] = rows;
+    dd["clearance"] = c;
+  }
+  const auto& q = d.shell.quality;
+  dd["skin"] = {{"thickness_mm", rnd(1e3 * r.skin.thickness_m, 1)},
+                {"foot_thickness_mm", rnd(1e3 * r.skin.foot_thickness_m, 1)},
+                {"tets", d.shell.tets.numTets()},
+                {"vertices", d.shell.tets.numVertices()},
+                {"target_vertices", r.skin.tet_mesh_vertices},
+                {"min_dihedral_deg", rnd(q.min_dihedral_deg, 1)},
+                {"inverted", q.inverted_final},
+                {"volume_cm3", rnd(q.volume_m3 * 1e6, 1)},
+                {"mass_kg", rnd(q.mass_kg, 3)},
+                {"density_kg_m3", r.skin.density_kg_m3}};
+  json folds = json::array();
+  for (const auto& f : d.folding.joints)
+    folds.push_back({{"joint", f.joint},
+                     {"teeth", f.grooves_cut},
+                     {"depth_mm", rnd(1e3 * f.max_depth_m, 1)},
+                     {"width_mm", rnd(1e3 * f.geometry.spec.tooth_width_m, 1)},
+                     {"area_added_cm2", rnd(1e4 * f.area_added_m2, 1)},
+                     {"min_thickness_mm", rnd(1e3 * f.min_thickness_m, 1)}});
+  dd["folding_table"] = folds;
+
+  // Cross-sections: across the torso, along the first front-left leg joint, and through
+  // the first folding region.
+  json cuts = json::array();
+  auto addCut = [&](const std::string& name, const Vec3& p, const Vec3& n, const std::string& cap) {
+    const design::CrossSection cs = design::crossSection(d.shell, p, n);
+    if (cs.polygons.empty()) return;
+    report::CrossSectionImageOptions co;
+    co.thickness_max_m = std::max(0.010, 1.25 * r.skin.foot_thickness_m);
+    co.title = name;
+    const std::string rel = "renders/cross_section_" + name + ".png";
+    report::writePng(out_dir / rel, report::drawCrossSection(cs, co));
+    cuts.push_back({{"path", rel}, {"caption", cap}});
+  };
+  addCut("torso", r.links[0].midW(), Vec3::UnitX(),
+         "Skin cross-section across the torso (plane x = " + fmt(r.links[0].midW().x(), 3) +
+             " m), coloured by shell thickness.");
+  for (const auto& l : r.links)
+    if (l.kind == "leg" && l.leg == "front_left" && l.leg_link_index == 1) {
+      addCut("front_left_leg", l.p_WJ, l.axis_W,
+             "Cross-section through the front-left " + l.joint_kind +
+                 " perpendicular to its axis: the thicker sole below.");
+      break;
+    }
+  if (!d.folding.joints.empty()) {
+    const auto& g = d.folding.joints[0].geometry;
+    addCut("folding_" + d.folding.joints[0].joint, g.p_WJ, g.axis_W,
+           "Cross-section through the folding region of " + d.folding.joints[0].joint +
+               " perpendicular to the joint axis: the gear-teeth grooves.");
+  }
+  dd["cross_sections"] = cuts;
+
+  dd["glue"] = {{"count", static_cast<int>(d.glue.vertices.size())},
+                {"links", static_cast<int>(std::count_if(d.glue.count_per_link.begin(),
+                                                         d.glue.count_per_link.end(),
+                                                         [](int c) { return c > 0; }))},
+                {"sole_patches", static_cast<int>(d.soles.size())},
+                {"sole_vertices", [&] {
+                   int n = 0;
+                   for (const auto& s : d.soles) n += static_cast<int>(s.vertices.size());
+                   return n;
+                 }()},
+                {"image", render(report::glueScene(d, skin), "glue_vertices")},
+                {"soles_image", [&] {
+                   const auto sc = report::solesScene(d, skin);
+                   return render(sc, "sole_patches",
+                                 report::bottomCamera(report::render::sceneBounds(sc), aspect));
+                 }()}};
+  json mass = json::array();
+  for (const auto& l : summary["link_mass_properties"])
+    mass.push_back({{"link", l["name"]},
+                    {"mass_kg", rnd(l["mass_kg"].get<double>(), 3)},
+                    {"printed_kg", rnd(l["printed_kg"].get<double>(), 3)},
+                    {"servos_kg", rnd(l["servos_kg"].get<double>(), 3)},
+                    {"bracing_kg", rnd(l["bracing_kg"].get<double>(), 3)},
+                    {"screws_kg", rnd(l["screws_kg"].get<double>(), 4)},
+                    {"com", fmt(l["com_W_m"][0].get<double>(), 3) + ", " +
+                                fmt(l["com_W_m"][1].get<double>(), 3) + ", " +
+                                fmt(l["com_W_m"][2].get<double>(), 3)}});
+  dd["mass_table"] = mass;
+  dd["skeleton_mass_kg"] = rnd(d.skeleton_mass_kg, 3);
+  dd["skin_mass_kg"] = rnd(d.skin_mass_kg, 3);
+  dd["payload_kg"] = rnd(d.payload_kg, 3);
+  dd["weight_kg"] = rnd(d.weight_kg, 3);
+  json bom = json::array();
+  for (const auto& b : d.bom.rows)
+    bom.push_back({{"item", b.item}, {"quantity", b.quantity}, {"material", b.material},
+                   {"volume_cm3", rnd(b.unit_volume_m3 * 1e6, 1)},
+                   {"unit_mass_kg", rnd(b.unit_mass_kg, 4)}, {"notes", b.notes}});
+  for (const auto& p : d.pieces)
+    bom.push_back({{"item", "skin piece " + p.name}, {"quantity", 1},
+                   {"material", "silicone rubber"},
+                   {"volume_cm3", rnd(p.mass_kg / r.skin.density_kg_m3 * 1e6, 1)},
+                   {"unit_mass_kg", rnd(p.mass_kg, 4)}, {"notes", "injection molded"}});
+  dd["bom"] = bom;
+  json pieces = json::array();
+  for (size_t i = 0; i < d.pieces.size(); ++i) {
+    const auto& p = d.pieces[i];
+    std::string block;
+    if (i < d.molds.size()) {
+      const TriMesh& os = d.molds[i].outer_solid;
+      if (os.numVertices() > 0) {
+        const Vec3 ext = os.V.colwise().maxCoeff() - os.V.colwise().minCoeff();
+        const double wall = 2 * 0.010;
+        block = fmt(1e3 * ext.x() + 1e3 * wall, 0) + " x " + fmt(1e3 * ext.y() + 1e3 * wall, 0) +
+                " x " + fmt(1e3 * ext.z() + 1e3 * wall, 0);
+      }
+    }
+    pieces.push_back({{"name", p.name},
+                      {"tets", static_cast<int>(p.tets.size())},
+                      {"volume_cm3", rnd(p.mass_kg / r.skin.density_kg_m3 * 1e6, 1)},
+                      {"mass_kg", rnd(p.mass_kg, 3)},
+                      {"block_mm", block},
+                      {"files", "skin_" + p.name + ".stl, mold_" + p.name + "_*.stl"}});
+  }
+  dd["pieces"] = pieces;
+  dd["piece_count"] = static_cast<int>(d.pieces.size());
+  dd["files"] = summary["files"];
+
+  // The report: the design report template with the design section.
+  json data = summary;
+  data["date"] = today();
+  data["design"] = dd;
+  data["cover_image"] = dd.contains("skeletal_line") ? dd["skeletal_line"]["fit_image"]
+                                                      : json(render(report::partsScene(d, skin),
+                                                                    "skeleton_in_skin"));
+  data["run_dir"] = fs::absolute(out_dir).lexically_normal().string();
+  data["joint_table"] = jointTable(r);
+  data["link_table"] = linkTable(r);
+  json stage_times = json::array();
+  for (const auto& [k, v] : times.all())
+    stage_times.push_back({{"stage", k}, {"seconds", rnd(v, 2)}});
+  data["stage_times"] = stage_times;
+  json mass_rows = json::array();
+  for (const auto& [key, label] :
+       std::vector<std::pair<std::string, std::string>>{{"printed_parts", "printed parts (resin)"},
+                                                         {"servos", "servos"},
+                                                         {"bracing_units", "bracing units (resin)"},
+                                                         {"screws", "screws"},
+                                                         {"skin", "skin (tetrahedral shell)"},
+                                                         {"payload", "payload (controller, battery)"}})
+    mass_rows.push_back({{"part", label}, {"mass_kg", summary["mass_breakdown_kg"][key]}});
+  data["mass_table"] = mass_rows;
+  data["has_mass_table"] = true;
+  json missing = json::array();
+  missing.push_back({{"stage", "motion"},
+                     {"sentence", "space-time and frame-by-frame optimization (torque curves, COP, "
+                                  "support polygons) are not part of a design run"}});
+  data["missing_stages"] = missing;
+
+  report::LinePlot hist;
+  hist.title = "Tetrahedron quality";
+  hist.x_label = "dihedral angle (°)";
+  hist.y_label = "share of angles (%)";
+  report::Series s;
+  const double total = std::max(1, totalDihedrals(q));
+  for (size_t k = 0; k < q.dihedral_histogram.size(); ++k) {
+    const double y = 100.0 * q.dihedral_histogram[k] / total;
+    s.x.push_back(10.0 * k);
+    s.y.push_back(y);
+    s.x.push_back(10.0 * (k + 1));
+    s.y.push_back(y);
+  }
+  s.name = "skin tetrahedra";
+  hist.series.push_back(s);
+  hist.x_min = 0;
+  hist.x_max = 180;
+  hist.legend = false;
+
+  const fs::path tpl = design::dataDir() / "report_templates" / "design_report.mustache";
+  report::PdfOptions po;
+  po.title = r.title + " — design report";
+  report::writeReportPdf(tpl, data, {{"tet_quality", hist}}, out_dir, pdf, po);
+}
+
+}  // namespace skinbot::pipeline

@@ -1,0 +1,27 @@
+#pragma once
+/// summary.json figures and the PDF report of a design (skinbot design, and the design
+/// stage of skinbot run).
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "core/timer.h"
+#include "design/design_robot.h"
+
+namespace skinbot::pipeline {
+
+/// The design's figures, named plainly: joints, skin_vertices, skin_tets, glue_vertices,
+/// weight_kg, skin_mass_kg, skeleton_mass_kg, payload_kg, min_clearance_m,
+/// required_clearance_m, clearance_ok, min_dihedral_deg, inverted_tets, sole_patches,
+/// skin_pieces, folding_regions, links (mass, COM, inertia), bom, warnings; plus the
+/// robot summary (robotSummary) of the designed robot.
+nlohmann::json designSummary(const design::DesignedRobot& d);
+
+/// Renders the design figures into out_dir/renders (skeletal line, parts in the skin, glue
+/// vertices, sole patches, skin cross-sections) and writes the design report PDF from
+/// report_templates/design_report.mustache. `summary` is designSummary's result (with
+/// "files"); `times` the stage times shown in the report.
+void writeDesignReport(const design::DesignedRobot& d, const nlohmann::json& summary,
+                       const std::filesystem::path& out_dir, const std::filesystem::path& pdf,
+                       const StageTimes& times);
+
+}  // namespace skinbot::pipeline
