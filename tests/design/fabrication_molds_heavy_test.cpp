@@ -78,9 +78,10 @@ TEST(FabricationMoldsHeavy, MonsterAndLizardPiecesAndMoldsAreClosed) {
       std::printf("%s %-12s %5zu tets, %zu seams\n", name, p.name.c_str(), p.tets.size(),
                   p.seam_loops.size());
       const fab::SkinMold m = fab::buildSkinMold(p);
-      // Known weakness: the booleans of the monster's and lizard's torso halves leave
-      // zero-area slivers (area <= 1e-14 m^2) in the mold halves; the parts are closed,
-      // manifold and outward, and the slivers are counted here rather than hidden.
+      // Known weakness: the mold halves of the monster's and lizard's torso halves keep
+      // 10-15 zero-area slivers (area <= 1e-14 m^2, from rounding exact intersection
+      // points) after the tiny-edge collapse; the parts are closed, manifold and outward,
+      // and the slivers are counted here rather than hidden.
       for (const TriMesh* part : {&m.half_a, &m.half_b, &m.core}) {
         const mesh::MeshReport r = mesh::checkMesh(*part);
         EXPECT_TRUE(r.closed() && r.manifold() && r.oriented() && r.signed_volume_m3 > 0)

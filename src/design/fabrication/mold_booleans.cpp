@@ -5,8 +5,12 @@
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <array>
+#include <map>
 #include <string>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include "core/error.h"
 
@@ -16,6 +20,7 @@ namespace {
 using Kernel = CGAL::Exact_predicates_exact_constructions_kernel;
 using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
 namespace PMP = CGAL::Polygon_mesh_processing;
+constexpr double kTinyEdge = 1e-9;  ///< m: far below any feature, far above rounding
 
 Mesh toCgal(const TriMesh& m, const std::string& what) {
   Mesh out;
@@ -58,6 +63,56 @@ TriMesh toTriMesh(const Mesh& m) {
   return out;
 }
 
+/// Rounding exact intersection points to doubles can leave edges of ~1e-16 m (two exact
+/// points a rounding step apart) and with them zero-area slivers. Collapses every edge
+/// shorter than `tol` (m) and drops the faces that vanish; keeps the input if the result
+/// would not be a closed, consistently oriented 2-manifold.
+TriMesh collapseTinyEdges(const TriMesh& m, double tol) {
+  std::vector<int> root(static_cast<size_t>(m.numVertices()));
+  for (size_t v = 0; v < root.size(); ++v) root[v] = static_cast<int>(v);
+  auto find = [&](int v) {
+    while (root[static_cast<size_t>(v)] != v)
+      v = root[static_cast<size_t>(v)] = root[static_cast<size_t>(root[static_cast<size_t>(v)])];
+    return v;
+  };
+  bool any = false;
+  for (int f = 0; f < m.numFaces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = m.F(f, k), b = m.F(f, (k + 1) % 3);
+      if ((m.V.row(a) - m.V.row(b)).norm() >= tol) continue;
+      const int ra = find(a), rb = find(b);
+      if (ra != rb) root[static_cast<size_t>(std::max(ra, rb))] = std::min(ra, rb), any = true;
+    }
+  if (!any) return m;
+  std::vector<std::array<int, 3>> faces;
+  for (int f = 0; f < m.numFaces(); ++f) {
+    const std::array<int, 3> t = {find(m.F(f, 0)), find(m.F(f, 1)), find(m.F(f, 2))};
+    if (t[0] != t[1] && t[1] != t[2] && t[2] != t[0]) faces.push_back(t);
+  }
+  // Closed and oriented: every directed edge once, with its opposite.
+  std::map<std::pair<int, int>, int> directed;
+  for (const auto& t : faces)
+    for (int k = 0; k < 3; ++k)
+      directed[{t[static_cast<size_t>(k)], t[static_cast<size_t>((k + 1) % 3)]}]++;
+  for (const auto& [e, n] : directed)
+    if (n != 1 || !directed.count({e.second, e.first})) return m;
+  std::vector<int> index(static_cast<size_t>(m.numVertices()), -1);
+  int nv = 0;
+  for (const auto& t : faces)
+    for (const int v : t)
+      if (index[static_cast<size_t>(v)] < 0) index[static_cast<size_t>(v)] = nv++;
+  TriMesh out;
+  out.V.resize(nv, 3);
+  for (int v = 0; v < m.numVertices(); ++v)
+    if (index[static_cast<size_t>(v)] >= 0) out.V.row(index[static_cast<size_t>(v)]) = m.V.row(v);
+  out.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f)
+    for (int k = 0; k < 3; ++k)
+      out.F(static_cast<Eigen::Index>(f), k) =
+          index[static_cast<size_t>(faces[f][static_cast<size_t>(k)])];
+  return out;
+}
+
 /// a := a op b (both corefined in place; b is consumed).
 void apply(Mesh& a, Mesh& b, BooleanOp op, const std::string& what) {
   Mesh out;
@@ -88,7 +143,7 @@ TriMesh meshBoolean(const TriMesh& a, const TriMesh& b, BooleanOp op, const char
   Mesh ma = toCgal(a, std::string(what) + " (first operand)");
   Mesh mb = toCgal(b, std::string(what) + " (second operand)");
   apply(ma, mb, op, what);
-  return toTriMesh(ma);
+  return collapseTinyEdges(toTriMesh(ma), kTinyEdge);
 }
 
 TriMesh meshBooleanChain(const TriMesh& base, const std::vector<BooleanStep>& steps,
@@ -99,7 +154,7 @@ TriMesh meshBooleanChain(const TriMesh& base, const std::vector<BooleanStep>& st
     Mesh operand = toCgal(steps[s].operand, name);
     apply(acc, operand, steps[s].op, name);
   }
-  return toTriMesh(acc);
+  return collapseTinyEdges(toTriMesh(acc), kTinyEdge);
 }
 
 }  // namespace skinbot::design::fabrication

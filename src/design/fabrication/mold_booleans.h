@@ -18,7 +18,9 @@ struct BooleanStep {
 
 /// a `op` b. Inputs: closed, manifold, outward-oriented, not self-intersecting triangle
 /// meshes (any units; metres here). Output: the boundary of the resulting solid, outward;
-/// may have several components or be empty. Throws Error(kBadInput) naming `what` when
+/// may have several components or be empty. Edges shorter than 1e-9 that rounding to
+/// doubles leaves (with their zero-area slivers) are collapsed when that keeps the mesh a
+/// closed oriented 2-manifold. Throws Error(kBadInput) naming `what` when
 /// an input is not closed or not a 2-manifold, Error(kNumerical) when CGAL cannot build a
 /// manifold output (e.g. two solids touching along an edge only).
 TriMesh meshBoolean(const TriMesh& a, const TriMesh& b, BooleanOp op, const char* what = "boolean");

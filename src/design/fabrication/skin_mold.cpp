@@ -202,6 +202,25 @@ bool capTriangles(const TriMesh& S, const std::vector<int>& loop,
   return true;
 }
 
+/// The parting plane's offset along `axis`: `want`, moved to the nearest place where no
+/// vertex of `meshes` lies within `clearance` of the plane;
+/// a plane grazing vertices makes the rounded boolean output carry zero-area slivers.
+double partingOffset(const std::vector<const TriMesh*>& meshes, int axis, double want,
+                     double clearance) {
+  std::vector<double> c;
+  for (const TriMesh* m : meshes)
+    for (int v = 0; v < m->numVertices(); ++v) c.push_back(m->V(v, axis));
+  std::sort(c.begin(), c.end());
+  double best = want, best_shift = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i + 1 < c.size(); ++i) {
+    const double lo = c[i] + clearance, hi = c[i + 1] - clearance;
+    if (lo > hi) continue;
+    const double x = std::clamp(want, lo, hi);
+    if (std::abs(x - want) < best_shift) best_shift = std::abs(x - want), best = x;
+  }
+  return best;
+}
+
 }  // namespace
 
 SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
@@ -211,7 +230,8 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
                   std::to_string(opt.wall_m) + ", " + std::to_string(opt.key_radius_m) + " m)");
   if (!(opt.sprue_diameter_m > 0) || !(opt.vent_diameter_m > 0) || opt.max_vents < 0 ||
       !(opt.vent_spacing_m >= 0) || !(opt.handle_radius_m > 0) || !(opt.handle_out_m > 0) ||
-      opt.cylinder_segments < 6 || !(opt.max_channel_tilt_deg > 0 && opt.max_channel_tilt_deg < 90))
+      opt.cylinder_segments < 6 || !(opt.parting_clearance_m >= 0) ||
+      !(opt.max_channel_tilt_deg > 0 && opt.max_channel_tilt_deg < 90))
     throwBadInput(
         "SkinMoldOptions: channel/handle sizes must be > 0, max_vents >= 0, "
         "cylinder_segments >= 6, max_channel_tilt_deg in (0, 90)");
@@ -287,7 +307,6 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
   mold.parting_axis = static_cast<int>(
       std::min_element(mold.undercut_area_m2.begin(), mold.undercut_area_m2.end()) -
       mold.undercut_area_m2.begin());
-  mold.parting_offset_m = centroid[mold.parting_axis];
   const int ax = mold.parting_axis;
 
   // ---- block ----
@@ -420,6 +439,25 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
         break;
       }
 
+  // ---- cutters, then the parting offset clear of every vertex ----
+  std::vector<BooleanStep> cavity_steps;
+  cavity_steps.push_back({BooleanOp::kDifference, mold.outer_solid});
+  auto cylinder = [&](const MoldCylinder& m) {
+    MeshBuilder b;
+    addCylinder(b, m.p_start_W, m.p_end_W, m.radius_m, opt.cylinder_segments);
+    return b.build();
+  };
+  const TriMesh handle_mesh = cylinder(mold.handle);
+  cavity_steps.push_back({BooleanOp::kDifference, handle_mesh});
+  cavity_steps.push_back({BooleanOp::kDifference, cylinder(mold.sprue)});
+  for (const MoldCylinder& v : mold.vents)
+    cavity_steps.push_back({BooleanOp::kDifference, cylinder(v)});
+  {
+    std::vector<const TriMesh*> meshes = {&O};
+    for (const BooleanStep& st : cavity_steps) meshes.push_back(&st.operand);
+    mold.parting_offset_m = partingOffset(meshes, ax, centroid[ax], opt.parting_clearance_m);
+  }
+
   // ---- keys at the parting face's corners ----
   mold.key_radius_m = opt.key_radius_m;
   const int u = (ax + 1) % 3, w = (ax + 2) % 3;
@@ -436,18 +474,6 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
   const TriMesh key_mesh = keys.build();
 
   // ---- booleans ----
-  std::vector<BooleanStep> cavity_steps;
-  cavity_steps.push_back({BooleanOp::kDifference, mold.outer_solid});
-  auto cylinder = [&](const MoldCylinder& m) {
-    MeshBuilder b;
-    addCylinder(b, m.p_start_W, m.p_end_W, m.radius_m, opt.cylinder_segments);
-    return b.build();
-  };
-  const TriMesh handle_mesh = cylinder(mold.handle);
-  cavity_steps.push_back({BooleanOp::kDifference, handle_mesh});
-  cavity_steps.push_back({BooleanOp::kDifference, cylinder(mold.sprue)});
-  for (const MoldCylinder& v : mold.vents)
-    cavity_steps.push_back({BooleanOp::kDifference, cylinder(v)});
   const TriMesh cavity = meshBooleanChain(boxMesh(lo, hi), cavity_steps, "mold cavity block");
   const Vec3 pad = Vec3::Constant(opt.wall_m);
   Vec3 a_hi = hi + pad, b_lo = lo - pad;

@@ -27,6 +27,10 @@ struct SkinMoldOptions {
   double handle_radius_m = 0.008;  ///< core handle radius, at most (m, > 0)
   double handle_out_m = 0.015;     ///< how far the handle sticks out of the block (m, > 0)
   int cylinder_segments = 16;      ///< sides of the channel/handle prisms (>= 6)
+  /// The parting plane keeps at least this distance (m, >= 0) from the piece's vertices
+  /// (moved off the centroid if needed) and from the channel and handle prisms, so the
+  /// rounded halves carry no zero-area slivers.
+  double parting_clearance_m = 1e-4;
 };
 
 /// A straight round channel or rod (sprue, vent, handle).
@@ -64,12 +68,12 @@ struct SkinMold {
 };
 
 /// Builds the mold of `piece` (splitSkinPieces). The parting plane passes through the
-/// outer solid's centroid; its normal is the world axis whose two half-spaces see the
-/// outer skin most frontally (least undercut area, see SkinMold::undercut_area_m2). Keys
-/// sit at the four corners of the parting face, wall / 2 in from the block's sides. The
-/// sprue enters at the outer-skin vertex nearest (horizontally) to the centroid whose
-/// normal is within max_channel_tilt_deg of +z and whose way up is free; vents at the
-/// highest such local maxima of the outer skin (a piece with no skin facing up, such as a
+/// outer solid's centroid (or next to it, see parting_clearance_m); its normal is the world axis
+/// whose two half-spaces see the outer skin most frontally (least undercut area, see
+/// SkinMold::undercut_area_m2). Keys sit at the four corners of the parting face, wall / 2 in from
+/// the block's sides. The sprue enters at the outer-skin vertex nearest (horizontally) to the
+/// centroid whose normal is within max_channel_tilt_deg of +z and whose way up is free; vents at
+/// the highest such local maxima of the outer skin (a piece with no skin facing up, such as a
 /// hanging limb, gets its sprue at its highest point off the seam, rising through its cut,
 /// and no vents unless one qualifies); all channels end half the piece's thinnest
 /// thickness under the outer skin. The handle leaves the core through the largest seam
