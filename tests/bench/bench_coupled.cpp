@@ -2,7 +2,7 @@
 //   BM_CoupledStep_leg_skinbot/E         = BM_CoupledStep_leg_bullet/E (sleeve, 2016 nodes)
 //   BM_CoupledStep_beetleSize_skinbot/E  = BM_CoupledStep_beetleSize_bullet/E (13776 nodes)
 //   BM_CoupledStep_beetle_skinbot/V/C    the beetle's own skin shell with V vertices, standing;
-//                                        C: 0 no collisions, 1 capsules, 2 capsules + self
+//                                        C: 0 none, 1 capsules, 2 capsules + self, 3 self
 //   BM_Condensation_beetle_skinbot/V/P   condensed frame, P: 0 per-vertex, 1 per-patch forces
 // Counters: per-step breakdown (assembly, factorization, solves, skeleton; ms), Newton
 // iterations, contact rounds, glue violation (m), penetration (m). Run on an idle machine:
@@ -87,7 +87,7 @@ void addCollisions(pipeline::SkinnedRobot& sr, const design::RobotSpec& robot, i
   cp::SkinCollisionSettings& c = sr.model.collision;
   physics::multibody::Data mbd(sr.model.skeleton);
   physics::multibody::forwardKinematics(sr.model.skeleton, mbd, sr.q0);
-  for (size_t i = 0; i < robot.links.size(); ++i) {
+  for (size_t i = 0; i < robot.links.size() && mode <= 2; ++i) {
     const design::SkeletonLink& l = robot.links[i];
     if (!(l.length_m > 0) || !(l.width_m > 0)) continue;
     cp::CapsuleCollider cap;
@@ -100,6 +100,7 @@ void addCollisions(pipeline::SkinnedRobot& sr, const design::RobotSpec& robot, i
   const int n = sr.shell.surface_vertices;
   for (int v = sr.shell.layers * n; v < (sr.shell.layers + 1) * n; ++v)
     c.capsule_vertices.push_back(v);
+  if (mode == 3) c.capsule_vertices.clear();
   if (mode >= 2) {
     c.self_collision = true;
     c.self_faces = sr.outer_faces;
@@ -107,7 +108,8 @@ void addCollisions(pipeline::SkinnedRobot& sr, const design::RobotSpec& robot, i
 }
 
 /// Standing beetle held by its servos. Second argument: 0 no collisions, 1 skin-bracing
-/// capsules, 2 capsules + skin self-collision (counters: active pairs, collision ms).
+/// capsules, 2 capsules + skin self-collision, 3 self-collision only (counters: active pairs,
+/// collision ms).
 void BM_CoupledStep_beetle_skinbot(benchmark::State& state) {
   const design::RobotSpec robot =
       design::loadRobot(design::dataDir() / "robots" / "beetle" / "robot.toml");
@@ -202,12 +204,14 @@ BENCHMARK(BM_CoupledStep_beetle_skinbot)
     ->Args({3000, 0})
     ->Args({3000, 1})
     ->Args({3000, 2})
+    ->Args({3000, 3})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(10);
 BENCHMARK(BM_CoupledStep_beetle_skinbot)
     ->Args({14152, 0})
     ->Args({14152, 1})
     ->Args({14152, 2})
+    ->Args({14152, 3})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(5);
 
