@@ -98,8 +98,23 @@ void addCollisions(pipeline::SkinnedRobot& sr, const design::RobotSpec& robot, i
     c.capsules.push_back(cap);
   }
   const int n = sr.shell.surface_vertices;
+  std::vector<char> glued(static_cast<size_t>(sr.model.skin.numVertices()), 0);
+  for (const auto& g : sr.model.glue) glued[static_cast<size_t>(g.vertex)] = 1;
   for (int v = sr.shell.layers * n; v < (sr.shell.layers + 1) * n; ++v)
-    c.capsule_vertices.push_back(v);
+    if (!glued[static_cast<size_t>(v)]) c.capsule_vertices.push_back(v);
+  // The printed width can exceed the clearance under the skin: shrink each capsule to 80% of
+  // its distance to the nearest free inner vertex at rest (no contact at rest).
+  for (auto& cap : c.capsules) {
+    const Vec3 a = mbd.p_WL[cap.link] + mbd.R_WL[cap.link] * cap.p0_L;
+    const Vec3 b = mbd.p_WL[cap.link] + mbd.R_WL[cap.link] * cap.p1_L;
+    double dmin = 1e9;
+    for (int v : c.capsule_vertices) {
+      const Vec3 p = sr.shell.tets.V.row(v).transpose();
+      const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+      dmin = std::min(dmin, (p - (a + t * (b - a))).norm());
+    }
+    cap.radius_m = std::max(1e-3, std::min(cap.radius_m, 0.8 * dmin - c.capsule_margin_m));
+  }
   if (mode == 3) c.capsule_vertices.clear();
   if (mode >= 2) {
     c.self_collision = true;
