@@ -2,7 +2,7 @@
 //   BM_CoupledStep_leg_skinbot/E         = BM_CoupledStep_leg_bullet/E (sleeve, 2016 nodes)
 //   BM_CoupledStep_beetleSize_skinbot/E  = BM_CoupledStep_beetleSize_bullet/E (13776 nodes)
 //   BM_CoupledStep_beetle_skinbot/V/C    the beetle's own skin shell with V vertices, standing;
-//                                        C: 0 no collisions, 1 capsules, 2 capsules + self
+//                                        C: 0 none, 1 capsules, 2 capsules + self, 3 self
 //   BM_Condensation_beetle_skinbot/V/P   condensed frame, P: 0 per-vertex, 1 per-patch forces
 // Counters: per-step breakdown (assembly, factorization, solves, skeleton; ms), Newton
 // iterations, contact rounds, glue violation (m), penetration (m). Run on an idle machine:
@@ -87,7 +87,7 @@ void addCollisions(pipeline::SkinnedRobot& sr, const design::RobotSpec& robot, i
   cp::SkinCollisionSettings& c = sr.model.collision;
   physics::multibody::Data mbd(sr.model.skeleton);
   physics::multibody::forwardKinematics(sr.model.skeleton, mbd, sr.q0);
-  for (size_t i = 0; i < robot.links.size(); ++i) {
+  for (size_t i = 0; i < robot.links.size() && mode <= 2; ++i) {
     const design::SkeletonLink& l = robot.links[i];
     if (!(l.length_m > 0) || !(l.width_m > 0)) continue;
     cp::CapsuleCollider cap;
@@ -98,8 +98,24 @@ void addCollisions(pipeline::SkinnedRobot& sr, const design::RobotSpec& robot, i
     c.capsules.push_back(cap);
   }
   const int n = sr.shell.surface_vertices;
+  std::vector<char> glued(static_cast<size_t>(sr.model.skin.numVertices()), 0);
+  for (const auto& g : sr.model.glue) glued[static_cast<size_t>(g.vertex)] = 1;
   for (int v = sr.shell.layers * n; v < (sr.shell.layers + 1) * n; ++v)
-    c.capsule_vertices.push_back(v);
+    if (!glued[static_cast<size_t>(v)]) c.capsule_vertices.push_back(v);
+  // The printed width can exceed the clearance under the skin: shrink each capsule to 80% of
+  // its distance to the nearest free inner vertex at rest (no contact at rest).
+  for (auto& cap : c.capsules) {
+    const Vec3 a = mbd.p_WL[cap.link] + mbd.R_WL[cap.link] * cap.p0_L;
+    const Vec3 b = mbd.p_WL[cap.link] + mbd.R_WL[cap.link] * cap.p1_L;
+    double dmin = 1e9;
+    for (int v : c.capsule_vertices) {
+      const Vec3 p = sr.shell.tets.V.row(v).transpose();
+      const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+      dmin = std::min(dmin, (p - (a + t * (b - a))).norm());
+    }
+    cap.radius_m = std::max(1e-3, std::min(cap.radius_m, 0.8 * dmin - c.capsule_margin_m));
+  }
+  if (mode == 3) c.capsule_vertices.clear();
   if (mode >= 2) {
     c.self_collision = true;
     c.self_faces = sr.outer_faces;
@@ -107,7 +123,8 @@ void addCollisions(pipeline::SkinnedRobot& sr, const design::RobotSpec& robot, i
 }
 
 /// Standing beetle held by its servos. Second argument: 0 no collisions, 1 skin-bracing
-/// capsules, 2 capsules + skin self-collision (counters: active pairs, collision ms).
+/// capsules, 2 capsules + skin self-collision, 3 self-collision only (counters: active pairs,
+/// collision ms).
 void BM_CoupledStep_beetle_skinbot(benchmark::State& state) {
   const design::RobotSpec robot =
       design::loadRobot(design::dataDir() / "robots" / "beetle" / "robot.toml");
@@ -202,12 +219,14 @@ BENCHMARK(BM_CoupledStep_beetle_skinbot)
     ->Args({3000, 0})
     ->Args({3000, 1})
     ->Args({3000, 2})
+    ->Args({3000, 3})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(10);
 BENCHMARK(BM_CoupledStep_beetle_skinbot)
     ->Args({14152, 0})
     ->Args({14152, 1})
     ->Args({14152, 2})
+    ->Args({14152, 3})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(5);
 
