@@ -117,6 +117,7 @@ class Intake {
   IntakeReport report_;
   Soup s_;
   double diag_ = 0;
+  std::string repair_failures_;  ///< why automatic self-intersection repair was refused
 };
 
 void Intake::checkInput(const TriMesh& m) {
@@ -432,17 +433,32 @@ void Intake::checkSelfIntersections(SurfaceMesh& sm, bool may_repair) {
     // then the outer surface of the union; accept a result only if it is closed, free of
     // intersections and keeps the volume within 5% and at least half the faces.
     const double volume = std::abs(PMP::volume(sm));
-    auto acceptable = [&](SurfaceMesh& m) {
+    auto acceptable = [&](SurfaceMesh& m, const char* method) {
       m.collect_garbage();
-      return !m.is_empty() && CGAL::is_closed(m) && !PMP::does_self_intersect(m) &&
-             2 * m.number_of_faces() >= sm.number_of_faces() &&
-             std::abs(std::abs(PMP::volume(m)) - volume) <= 0.05 * volume;
+      const double v = m.is_empty() ? 0.0 : std::abs(PMP::volume(m));
+      std::string why;
+      if (m.is_empty() || !CGAL::is_closed(m))
+        why = "left the surface open";
+      else if (PMP::does_self_intersect(m))
+        why = "left intersections";
+      else if (2 * m.number_of_faces() < sm.number_of_faces())
+        why = "removed " + std::to_string(sm.number_of_faces() - m.number_of_faces()) + " of " +
+              std::to_string(sm.number_of_faces()) + " faces";
+      else if (std::abs(v - volume) > 0.05 * volume)
+        why = "changed the volume from " + fmt(volume) + " to " + fmt(v);
+      if (!why.empty()) repair_failures_ += std::string("; ") + method + " " + why;
+      return why.empty();
     };
     SurfaceMesh copy = sm;
-    bool ok = PMP::experimental::remove_self_intersections(copy) && acceptable(copy);
+    bool ok = PMP::experimental::remove_self_intersections(
+        copy, CGAL::parameters::preserve_genus(false).number_of_iterations(15));
+    if (!ok) repair_failures_ += "; local remeshing (remove_self_intersections) gave up";
+    ok = ok && acceptable(copy, "local remeshing");
     if (!ok) {
       copy = sm;
-      ok = PMP::experimental::autorefine_and_remove_self_intersections(copy) && acceptable(copy);
+      ok = PMP::experimental::autorefine_and_remove_self_intersections(copy);
+      if (!ok) repair_failures_ += "; autorefinement gave up";
+      ok = ok && acceptable(copy, "autorefinement");
     }
     if (ok) {
       {

@@ -29,9 +29,10 @@ struct IntakeOptions {
   int max_hole_edges = 16;
   double max_hole_perimeter_rel = 0.25;
   /// A component other than the largest (by area) is dropped when its area is at most
-  /// tiny_component_area_rel of the total area (default 0.01); otherwise several
-  /// components are an error.
-  double tiny_component_area_rel = 0.01;
+  /// tiny_component_area_rel of the total area (default 0.03); otherwise several
+  /// components are an error. (Removing self-intersections can cut a thin appendage
+  /// loose: the cow's tail, 2.1% of its area, is dropped this way.)
+  double tiny_component_area_rel = 0.03;
   /// The mesh is flat when its thinnest principal extent is at most
   /// min_thickness_rel * (its largest principal extent) (default 1e-3).
   double min_thickness_rel = 1e-3;

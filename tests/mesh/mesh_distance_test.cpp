@@ -5,11 +5,14 @@
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <random>
 
 #include "core/error.h"
+#include "io/mesh_io.h"
 #include "mesh/mesh_check.h"
+#include "mesh/mesh_repair.h"
 
 using namespace skinbot;
 
@@ -173,7 +176,12 @@ TEST(MeshDistance, Throughput) {
   const auto t0 = std::chrono::steady_clock::now();
   const mesh::MeshDistance md(s);
   const auto t1 = std::chrono::steady_clock::now();
-  const MatX3 P = randomPoints(20000, -1.5, 1.5, 6);
+  // Points within 0.2 of the surface, as skin queries are (deep inside a sphere every
+  // face is nearly equidistant, the AABB tree's worst case).
+  MatX3 P = randomPoints(20000, -1, 1, 6);
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> r(0.8, 1.2);
+  for (int i = 0; i < P.rows(); ++i) P.row(i) *= r(rng) / P.row(i).norm();
   const VecX d1 = md.signedDistances(P, 1);
   const auto t2 = std::chrono::steady_clock::now();
   const VecX d2 = md.signedDistances(P, 2);
@@ -193,4 +201,31 @@ TEST(MeshDistance, Throughput) {
   const double q2 = P.rows() / std::chrono::duration<double>(t3 - t2).count();
   std::printf("MeshDistance %d faces: build %.1f ms, %.0f signed queries/s (1 thread), %.0f (2)\n",
               s.numFaces(), 1e3 * build, q1, q2);
+}
+
+TEST(MeshDistance, CowThroughput) {
+  std::string path = SKINBOT_SOURCE_DIR "/../shared/data/meshes/cow.obj";
+  if (!std::filesystem::exists(path)) path = SKINBOT_SOURCE_DIR "/../../shared/data/meshes/cow.obj";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no cow.obj";
+  TriMesh cow = io::readMesh(path);
+  mesh::intakeMesh(cow, mesh::IntakeOptions{}, path);
+  const auto t0 = std::chrono::steady_clock::now();
+  const mesh::MeshDistance md(cow);
+  const auto t1 = std::chrono::steady_clock::now();
+  const Vec3 lo = cow.V.colwise().minCoeff(), hi = cow.V.colwise().maxCoeff();
+  MatX3 P = randomPoints(20000, 0, 1, 9);
+  for (int i = 0; i < P.rows(); ++i)
+    P.row(i) = (lo + P.row(i).transpose().cwiseProduct(hi - lo)).transpose();
+  const VecX d = md.signedDistances(P, 2);
+  const auto t2 = std::chrono::steady_clock::now();
+  int inside = 0;
+  for (int i = 0; i < d.size(); ++i) inside += d[i] < 0;
+  EXPECT_GT(inside, 0);
+  // Every mesh vertex is on the surface.
+  for (int v = 0; v < cow.numVertices(); v += 50)
+    EXPECT_NEAR(md.distance(cow.V.row(v).transpose()), 0, 1e-12);
+  std::printf(
+      "cow MeshDistance %d faces: build %.1f ms, %.0f signed queries/s (2 threads, bbox points)\n",
+      cow.numFaces(), 1e3 * std::chrono::duration<double>(t1 - t0).count(),
+      P.rows() / std::chrono::duration<double>(t2 - t1).count());
 }

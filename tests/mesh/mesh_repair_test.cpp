@@ -318,6 +318,10 @@ TEST(MeshRepair, CowComesOutWatertight) {
   std::printf("cow intake %.3f s: %s\n", rep.seconds,
               ::testing::PrintToString(rep.lines()).c_str());
   EXPECT_EQ(rep.count(names::kSplitVertices), 1);
+  // The tail pierces the rump: the intersections are removed, which cuts the tail loose.
+  EXPECT_GT(rep.count(names::kSelfIntersections), 0);
+  EXPECT_GE(rep.count(names::kDroppedComponents), 1);
+  EXPECT_GT(rep.final_report.area_m2, 0.95 * before.area_m2);
   expectWatertight(cow);
   EXPECT_TRUE(rep.final_report.watertight());
   // Deterministic: a second run gives the same mesh.
