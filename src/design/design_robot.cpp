@@ -1,5 +1,6 @@
 #include "design/design_robot.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -7,6 +8,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "design/body_shape.h"
+#include "mesh/mesh_boolean.h"
 #include "mesh/mesh_check.h"
 #include "mesh/mesh_distance.h"
 #include "mesh/remesh.h"
@@ -35,14 +37,15 @@ void buildOuterSurface(const RobotSpec& robot, int surface_vertices, DesignedRob
   } else {
     // A mesh body: isotropic remeshing to the resolution (faces = 2 V - 4 for genus 0).
     out.smooth_surface = mesh::remeshToFaceCount(robot.body_mesh, 2 * surface_vertices - 4);
-    body_distance = std::make_shared<mesh::MeshDistance>(robot.body_mesh);
+    // The thin-part clamp samples the distance to the surface the shell is built on.
+    body_distance = std::make_shared<mesh::MeshDistance>(out.smooth_surface);
   }
   const mesh::MeshReport rep = mesh::checkMesh(out.smooth_surface);
   if (!rep.watertight())
     throwNumerical("design: the skin's outer surface of robot '" + robot.name +
-                   "' is not watertight after remeshing (" +
-                   std::to_string(rep.boundary_edges) + " boundary edges, " +
-                   std::to_string(rep.nonmanifold_edges) + " non-manifold edges)");
+                   "' is not watertight after remeshing (" + std::to_string(rep.boundary_edges) +
+                   " boundary edges, " + std::to_string(rep.nonmanifold_edges) +
+                   " non-manifold edges)");
 }
 
 /// Replaces the links' box-estimate masses by the parts' mass properties, and the payload
@@ -90,10 +93,70 @@ void applyPartMasses(DesignedRobot& d) {
   d.weight_kg = skeleton + d.skin_mass_kg + d.payload_kg;
 }
 
+/// The hollow eroded by about `depth_m`: the shell's inner surface moved further along each
+/// prism column (outer -> inner vertex), the directions the shell builder smoothed and
+/// fanned so that columns do not cross. Where that self-intersects (columns converging in
+/// thin parts) smaller depths down to `min_depth_m` are tried; empty if none works.
+TriMesh erodedHollow(const SkinShell& shell, double depth_m, double min_depth_m) {
+  for (const double dd : {depth_m, 0.5 * (depth_m + min_depth_m), min_depth_m}) {
+    SkinShell deeper = shell;
+    for (int k = 0; k < deeper.surface_vertices; ++k) {
+      const int vi = deeper.innerVertex(k);
+      const Vec3 dir = (deeper.tets.V.row(vi) - deeper.tets.V.row(k)).transpose();
+      if (dir.norm() > 0) deeper.tets.V.row(vi) += dd * dir.normalized().transpose();
+    }
+    TriMesh eroded = skinInnerSolid(deeper);
+    if (!mesh::selfIntersects(eroded)) return eroded;
+    log::warn("eroded hollow: moving the inner surface by " + fmt(1e3 * dd, 2) +
+              " mm makes it self-intersect");
+  }
+  return {};
+}
+
+/// Printed parts that come closer to the skin than `clearance_m` are trimmed to the hollow
+/// eroded by the clearance plus a margin for the polygonal offset (1 mm, then 2 mm for parts
+/// still too close), so printed parts keep the clearance; their bays stay where they are.
+/// Servos are purchased parts and are not trimmed: one that does not fit shows in the
+/// clearance report.
+void fitPartsToHollow(DesignedRobot& d, const TriMesh& hollow, double clearance_m,
+                      double spacing_m) {
+  for (int round = 1; round <= 2; ++round) {
+    std::vector<NamedPart> probe;
+    for (const auto& l : d.links)
+      probe.push_back({l.part.link_name, l.part.link_name, l.part.mesh_W});
+    const ClearanceReport now = skeletonClearance(hollow, probe, clearance_m, spacing_m);
+    if (now.ok()) return;
+    const double depth = clearance_m + 0.001 * round;
+    const TriMesh eroded = erodedHollow(d.shell, depth, clearance_m + 0.00025);
+    if (eroded.numFaces() == 0) {
+      d.warnings.push_back("the skin's hollow could not be eroded by " + fmt(1e3 * depth, 1) +
+                           " mm to trim the printed parts; parts are not trimmed");
+      return;
+    }
+    for (size_t i = 0; i < d.links.size(); ++i) {
+      if (now.parts[i].min_clearance_m >= clearance_m) continue;
+      LinkPart& part = d.links[i].part;
+      TriMesh trimmed = mesh::meshIntersection(part.mesh_W, eroded);
+      if (trimmed.numFaces() == 0) {
+        d.warnings.push_back("printed part '" + part.link_name +
+                             "' lies entirely outside the skin's hollow; not trimmed");
+        continue;
+      }
+      const double v0 = part.volume_m3;
+      part.mesh_W = std::move(trimmed);
+      part.mesh_L = part.mesh_W;
+      part.mesh_L.V.rowwise() -= d.robot.links[i].p_WJ.transpose();
+      part.volume_m3 = mesh::checkMesh(part.mesh_W).signed_volume_m3;
+      d.trimmed_parts.push_back({part.link_name, v0 - part.volume_m3});
+    }
+  }
+}
+
 }  // namespace
 
 DesignedRobot designRobot(const RobotSpec& robot, const DesignOptions& opt) {
-  const int skin_vertices = opt.skin_vertices > 0 ? opt.skin_vertices : robot.skin.tet_mesh_vertices;
+  const int skin_vertices =
+      opt.skin_vertices > 0 ? opt.skin_vertices : robot.skin.tet_mesh_vertices;
   if (skin_vertices < 200 || skin_vertices > 500000)
     throwBadInput("design: skin vertices must be in [200, 500000], got " +
                   std::to_string(skin_vertices));
@@ -121,8 +184,8 @@ DesignedRobot designRobot(const RobotSpec& robot, const DesignOptions& opt) {
   {
     ScopedStage st(d.times, "folding");
     if (!robot.skin.folding_regions.empty()) {
-      d.outer_surface = applyFoldingRegions(d.smooth_surface, robot, robot.skin.folding_regions,
-                                            &d.folding);
+      d.outer_surface =
+          applyFoldingRegions(d.smooth_surface, robot, robot.skin.folding_regions, &d.folding);
     } else {
       d.outer_surface = d.smooth_surface;
     }
@@ -162,12 +225,18 @@ DesignedRobot designRobot(const RobotSpec& robot, const DesignOptions& opt) {
     std::vector<std::vector<Vec3>> glue_points(robot.links.size());
     for (const auto& g : d.glue.vertices)
       glue_points[static_cast<size_t>(g.link)].emplace_back(d.shell.tets.V.row(g.skin_vertex));
+    for (size_t i = 0; i < robot.links.size(); ++i) d.links[i].part = parts[i];
+    fitPartsToHollow(d, hollow, clearance, opt.clearance_spacing_m);
     for (size_t i = 0; i < robot.links.size(); ++i) {
-      d.links[i].part = parts[i];
-      if (!glue_points[i].empty())
+      if (glue_points[i].empty()) continue;
+      try {
         d.links[i].bracing =
-            buildBracingUnit(robot, static_cast<int>(i), parts[i], hollow, glue_points[i],
+            buildBracingUnit(robot, static_cast<int>(i), d.links[i].part, hollow, glue_points[i],
                              opt.glue.band_start, opt.glue.band_end, opt.bracing);
+      } catch (const Error& e) {
+        d.warnings.push_back("no bracing unit for link '" + robot.links[i].name +
+                             "' (its mass is missing from the link): " + e.what());
+      }
     }
   }
 

@@ -9,7 +9,8 @@
 ///   folding        gear-teeth folding regions cut into it (robot.skin.folding_regions)
 ///   skin_shell     the hollow tetrahedral shell (4 mm, 8 mm at the feet by default)
 ///   glue           glue vertices on the bracing bands, skinning, sole patches
-///   parts          printed links with motor bays and pilot holes, bracing units
+///   parts          printed links with motor bays and pilot holes, trimmed where they come
+///                  closer to the skin than the clearance; bracing units
 ///   mass           per-link mass properties from the parts; skin mass; payload balance
 ///   clearance      skeleton parts against the skin's hollow
 ///   pieces, molds  skin pieces (one per limb, two for the torso) and their molds
@@ -19,6 +20,8 @@
 
 #include "core/timer.h"
 #include "design/clearance.h"
+#include "design/fabrication/skin_mold.h"
+#include "design/fabrication/skin_pieces.h"
 #include "design/folding_regions.h"
 #include "design/glue_vertices.h"
 #include "design/parts/bill_of_materials.h"
@@ -29,8 +32,6 @@
 #include "design/skeletal_line.h"
 #include "design/skin_shell.h"
 #include "design/sole_patches.h"
-#include "design/fabrication/skin_mold.h"
-#include "design/fabrication/skin_pieces.h"
 
 namespace skinbot::design {
 
@@ -72,6 +73,8 @@ struct DesignedRobot {
   double payload_kg = 0;            ///< balance to robot.total_mass_kg (controller, battery)
   double weight_kg = 0;             ///< skeleton + skin + payload
   ClearanceReport clearance;
+  /// Printed parts trimmed to keep the clearance (link name, resin volume removed in m³).
+  std::vector<std::pair<std::string, double>> trimmed_parts;
   BillOfMaterials bom;
   std::vector<fabrication::SkinPiece> pieces;
   std::vector<fabrication::SkinMold> molds;

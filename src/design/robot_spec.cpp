@@ -126,7 +126,8 @@ TriMesh placeBodyMesh(BodySpec& body) {
     }
     const Mat3 R = mesh::placementRotation(p);
     TriMesh w = mesh::toWorldFrame(m, p);
-    const double ext = (m.V * R.transpose()).col(0).maxCoeff() - (m.V * R.transpose()).col(0).minCoeff();
+    const double ext =
+        (m.V * R.transpose()).col(0).maxCoeff() - (m.V * R.transpose()).col(0).minCoeff();
     if (body.length_m) body.scale = *body.length_m / ext;
     body.offset_m = w.V.row(0).transpose() - body.scale * R * m.V.row(0).transpose();
     std::snprintf(buf, sizeof buf, "with up %s, forward %s, %.6g m per mesh unit",

@@ -125,8 +125,8 @@ struct RobotSpec {
   std::vector<SkeletonLink> links;   ///< parents before children; links[0] is the torso
   std::optional<EmbeddingReport> embedding;  ///< set when the skeleton was embedded
   /// Required gap between the skeleton's parts and the skin's inner surface (m, [0, 0.05]);
-  /// `[design] clearance_m`, default 2 mm.
-  double design_clearance_m = 0.002;
+  /// `[design] clearance_m`, default 0.5 mm.
+  double design_clearance_m = 0.0005;
 
   [[nodiscard]] int numMotorJoints() const;
   [[nodiscard]] int linkIndex(const std::string& name) const;  ///< -1 if absent

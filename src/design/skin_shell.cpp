@@ -248,9 +248,16 @@ class ShellBuilder {
              : medialDistance(body_.field, P(v), vn_.row(v).transpose(), 2.0 * s_max);
     offset_[v] = std::min(s_max, opt_.medial_fraction * medial);
     thin_[static_cast<size_t>(v)] = opt_.medial_fraction * medial < s_max;
-    if (!(offset_[v] > 0))
-      throwNumerical("buildSkinShell: no room for the skin under surface vertex " +
-                     std::to_string(v) + " (the body field does not decrease inward there)");
+    // Where the field does not decrease inward at all (a sheet thinner than the sampling,
+    // e.g. an ear or a horn tip of a scanned body) the skin there is nearly solid: a short
+    // offset of 5 % of the nominal one; the inversion fix below shortens it further if needed.
+    if (!(offset_[v] > 0)) {
+      if (!std::isfinite(s_max) || !(s_max > 0))
+        throwNumerical("buildSkinShell: no room for the skin under surface vertex " +
+                       std::to_string(v) + " (the body field does not decrease inward there)");
+      offset_[v] = 0.05 * s_max;
+      thin_[static_cast<size_t>(v)] = true;
+    }
   }
   void computeOffsets() {
     for (int v = 0; v < n_; ++v) computeOffset(v);

@@ -21,12 +21,12 @@ struct SimulateArgs {
 int simulateCommand(const SimulateArgs& args);
 
 struct DesignArgs {
-  std::string robot;    ///< robot.toml, its folder, or a built-in robot name
-  std::string out_dir;  ///< design directory; empty: runs/<robot name>_design
-  int skin_vertices = 0;      ///< > 0 overrides [skin] tet_mesh_vertices
-  double clearance_m = -1;    ///< >= 0 overrides [design] clearance_m
-  bool no_fabrication = false;  ///< skip skin pieces and molds
-  bool no_report = false;       ///< skip renders and the PDF
+  std::string robot;              ///< robot.toml, its folder, or a built-in robot name
+  std::string out_dir;            ///< design directory; empty: runs/<robot name>_design
+  int skin_vertices = 0;          ///< > 0 overrides [skin] tet_mesh_vertices
+  double clearance_m = -1;        ///< >= 0 overrides [design] clearance_m
+  bool no_fabrication = false;    ///< skip skin pieces and molds
+  bool no_report = false;         ///< skip renders and the PDF
   bool strict_clearance = false;  ///< exit 1 when the clearance is not met
 };
 /// Designs the skinned robot (skeletal line, embedding, skin with folding regions, tets,

@@ -41,16 +41,16 @@ int designCommand(const DesignArgs& args) {
   opt.fabrication = !args.no_fabrication;
   const design::DesignedRobot d = design::designRobot(robot, opt);
 
-  const fs::path out = args.out_dir.empty() ? fs::path("runs") / (robot.name + "_design")
-                                            : fs::path(args.out_dir);
+  const fs::path out =
+      args.out_dir.empty() ? fs::path("runs") / (robot.name + "_design") : fs::path(args.out_dir);
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throwIo("cannot create design directory '" + out.string() + "': " + ec.message());
   const fs::path log_path = out / "log.txt";
   fs::remove(log_path, ec);
   log::setFileSink(log_path.string());
-  log::info("skinbot " + std::string(build::kVersion) + " design of robot '" + robot.name +
-            "' (" + robot.file.string() + ")");
+  log::info("skinbot " + std::string(build::kVersion) + " design of robot '" + robot.name + "' (" +
+            robot.file.string() + ")");
   for (const auto& w : d.warnings) log::warn(w);
 
   StageTimes times = d.times;
@@ -72,21 +72,26 @@ int designCommand(const DesignArgs& args) {
     for (const auto& g : d.glue.vertices) glue_link[g.skin_vertex] = g.link;
     io::writeFileAtomic(out / "robot" / "skin.vtk",
                         io::tetMeshToVtk(d.shell.tets, {{"region", d.shell.tet_region}},
-                                         {{"glue_link", glue_link.cast<double>()}, {"link", d.skinning.cast<double>()}},
+                                         {{"glue_link", glue_link.cast<double>()},
+                                          {"link", d.skinning.cast<double>()}},
                                          robot.name + " skin"));
-    file("robot/skin.vtk", "tetrahedral skin (ParaView): region per tet, glue link and skinning per vertex");
+    file("robot/skin.vtk",
+         "tetrahedral skin (ParaView): region per tet, glue link and skinning per vertex");
     io::writeMsh(out / "robot" / "skin.msh", d.shell.tets, d.shell.tet_region);
     file("robot/skin.msh", "tetrahedral skin (Gmsh MSH), regions as physical groups");
-    const auto paths = design::writeFabricationParts(out / "parts", [&] {
-      std::vector<design::LinkPart> v;
-      for (const auto& l : d.links) v.push_back(l.part);
-      return v;
-    }(), [&] {
-      std::vector<design::BracingUnit> v;
-      for (const auto& l : d.links)
-        if (l.bracing) v.push_back(*l.bracing);
-      return v;
-    }());
+    const auto paths = design::writeFabricationParts(
+        out / "parts",
+        [&] {
+          std::vector<design::LinkPart> v;
+          for (const auto& l : d.links) v.push_back(l.part);
+          return v;
+        }(),
+        [&] {
+          std::vector<design::BracingUnit> v;
+          for (const auto& l : d.links)
+            if (l.bracing) v.push_back(*l.bracing);
+          return v;
+        }());
     file("parts/", std::to_string(paths.size()) +
                        " STL files: printed links (motor bays, pilot holes) and bracing units");
     design::writeBomCsv(out / "parts" / "bom.csv", d.bom);

@@ -84,7 +84,7 @@ json designSummary(const design::DesignedRobot& d) {
   }
   j["mass_breakdown_kg"] = {{"printed_parts", rnd(printed, 4)}, {"servos", rnd(motors, 4)},
                             {"bracing_units", rnd(bracing, 4)}, {"screws", rnd(screws, 4)},
-                            {"skin", rnd(d.skin_mass_kg, 4)},  {"payload", rnd(d.payload_kg, 4)}};
+                            {"skin", rnd(d.skin_mass_kg, 4)},   {"payload", rnd(d.payload_kg, 4)}};
   j["skin_volume_m3"] = q.volume_m3;
   j["min_dihedral_deg"] = rnd(q.min_dihedral_deg, 2);
   j["max_dihedral_deg"] = rnd(q.max_dihedral_deg, 2);
@@ -98,9 +98,20 @@ json designSummary(const design::DesignedRobot& d) {
   j["clearance_ok"] = d.clearance.ok();
   if (d.clearance.worst_part >= 0) {
     const auto& w = d.clearance.parts[static_cast<size_t>(d.clearance.worst_part)];
-    j["min_clearance_at"] = {{"part", w.name}, {"link", w.link},
+    j["min_clearance_at"] = {{"part", w.name},
+                             {"link", w.link},
                              {"p_W_m", {rnd(w.p_W.x(), 4), rnd(w.p_W.y(), 4), rnd(w.p_W.z(), 4)}}};
   }
+  json cparts = json::array();
+  for (const auto& p : d.clearance.parts)
+    cparts.push_back({{"part", p.name},
+                      {"min_clearance_m", rnd(p.min_clearance_m, 5)},
+                      {"p_W_m", {rnd(p.p_W.x(), 4), rnd(p.p_W.y(), 4), rnd(p.p_W.z(), 4)}}});
+  j["clearance_per_part"] = cparts;
+  json trimmed = json::array();
+  for (const auto& [name, vol] : d.trimmed_parts)
+    trimmed.push_back({{"link", name}, {"volume_removed_m3", rnd(vol, 9)}});
+  j["trimmed_parts"] = trimmed;
   json folds = json::array();
   for (const auto& f : d.folding.joints)
     folds.push_back({{"joint", f.joint},
@@ -119,23 +130,27 @@ json designSummary(const design::DesignedRobot& d) {
     json I = json::array();
     for (int a = 0; a < 3; ++a)
       I.push_back({rnd(l.I_Com_W(a, 0), 9), rnd(l.I_Com_W(a, 1), 9), rnd(l.I_Com_W(a, 2), 9)});
-    links.push_back({{"name", l.name},
-                     {"mass_kg", rnd(l.mass_kg, 5)},
-                     {"printed_kg", rnd(m.printed.mass_kg, 5)},
-                     {"servos_kg", rnd(m.motors.mass_kg, 5)},
-                     {"bracing_kg", rnd(m.bracing.mass_kg, 5)},
-                     {"screws_kg", rnd(m.screws.mass_kg, 5)},
-                     {"payload_kg", rnd(l.payload_mass_kg, 5)},
-                     {"com_W_m", {rnd(l.p_WCom.x(), 5), rnd(l.p_WCom.y(), 5), rnd(l.p_WCom.z(), 5)}},
-                     {"inertia_com_W_kgm2", I},
-                     {"glue_vertices", d.glue.count_per_link[i]}});
+    links.push_back(
+        {{"name", l.name},
+         {"mass_kg", rnd(l.mass_kg, 5)},
+         {"printed_kg", rnd(m.printed.mass_kg, 5)},
+         {"servos_kg", rnd(m.motors.mass_kg, 5)},
+         {"bracing_kg", rnd(m.bracing.mass_kg, 5)},
+         {"screws_kg", rnd(m.screws.mass_kg, 5)},
+         {"payload_kg", rnd(l.payload_mass_kg, 5)},
+         {"com_W_m", {rnd(l.p_WCom.x(), 5), rnd(l.p_WCom.y(), 5), rnd(l.p_WCom.z(), 5)}},
+         {"inertia_com_W_kgm2", I},
+         {"glue_vertices", d.glue.count_per_link[i]}});
   }
   j["link_mass_properties"] = links;
   json bom = json::array();
   for (const auto& b : d.bom.rows)
-    bom.push_back({{"item", b.item}, {"quantity", b.quantity}, {"material", b.material},
+    bom.push_back({{"item", b.item},
+                   {"quantity", b.quantity},
+                   {"material", b.material},
                    {"unit_mass_kg", rnd(b.unit_mass_kg, 5)},
-                   {"unit_volume_cm3", rnd(b.unit_volume_m3 * 1e6, 2)}, {"notes", b.notes}});
+                   {"unit_volume_cm3", rnd(b.unit_volume_m3 * 1e6, 2)},
+                   {"notes", b.notes}});
   j["bom"] = bom;
   if (d.skeletal_line) {
     const auto& s = *d.skeletal_line;
@@ -151,8 +166,8 @@ json designSummary(const design::DesignedRobot& d) {
   return j;
 }
 
-void writeDesignReport(const design::DesignedRobot& d, const json& summary,
-                       const fs::path& out_dir, const fs::path& pdf, const StageTimes& times) {
+void writeDesignReport(const design::DesignedRobot& d, const json& summary, const fs::path& out_dir,
+                       const fs::path& pdf, const StageTimes& times) {
   const design::RobotSpec& r = d.robot;
   report::render::RenderOptions ro;
   ro.width = 1280;
@@ -205,11 +220,13 @@ void writeDesignReport(const design::DesignedRobot& d, const json& summary,
     }
     // Parts sorted from the tightest, at most 12 rows.
     std::vector<design::ClearanceReport::PartClearance> ps = d.clearance.parts;
-    std::stable_sort(ps.begin(), ps.end(),
-                     [](const auto& a, const auto& b) { return a.min_clearance_m < b.min_clearance_m; });
+    std::stable_sort(ps.begin(), ps.end(), [](const auto& a, const auto& b) {
+      return a.min_clearance_m < b.min_clearance_m;
+    });
     json rows = json::array();
     for (size_t i = 0; i < ps.size() && i < 12; ++i)
-      rows.push_back({{"name", ps[i].name}, {"link", ps[i].link},
+      rows.push_back({{"name", ps[i].name},
+                      {"link", ps[i].link},
                       {"min_mm", rnd(1e3 * ps[i].min_clearance_m, 2)}});
     c["parts"] = rows;
     dd["clearance"] = c;
@@ -271,7 +288,8 @@ void writeDesignReport(const design::DesignedRobot& d, const json& summary,
                                                          d.glue.count_per_link.end(),
                                                          [](int c) { return c > 0; }))},
                 {"sole_patches", static_cast<int>(d.soles.size())},
-                {"sole_vertices", [&] {
+                {"sole_vertices",
+                 [&] {
                    int n = 0;
                    for (const auto& s : d.soles) n += static_cast<int>(s.vertices.size());
                    return n;
@@ -300,14 +318,19 @@ void writeDesignReport(const design::DesignedRobot& d, const json& summary,
   dd["weight_kg"] = rnd(d.weight_kg, 3);
   json bom = json::array();
   for (const auto& b : d.bom.rows)
-    bom.push_back({{"item", b.item}, {"quantity", b.quantity}, {"material", b.material},
+    bom.push_back({{"item", b.item},
+                   {"quantity", b.quantity},
+                   {"material", b.material},
                    {"volume_cm3", rnd(b.unit_volume_m3 * 1e6, 1)},
-                   {"unit_mass_kg", rnd(b.unit_mass_kg, 4)}, {"notes", b.notes}});
+                   {"unit_mass_kg", rnd(b.unit_mass_kg, 4)},
+                   {"notes", b.notes}});
   for (const auto& p : d.pieces)
-    bom.push_back({{"item", "skin piece " + p.name}, {"quantity", 1},
+    bom.push_back({{"item", "skin piece " + p.name},
+                   {"quantity", 1},
                    {"material", "silicone rubber"},
                    {"volume_cm3", rnd(p.mass_kg / r.skin.density_kg_m3 * 1e6, 1)},
-                   {"unit_mass_kg", rnd(p.mass_kg, 4)}, {"notes", "injection molded"}});
+                   {"unit_mass_kg", rnd(p.mass_kg, 4)},
+                   {"notes", "injection molded"}});
   dd["bom"] = bom;
   json pieces = json::array();
   for (size_t i = 0; i < d.pieces.size(); ++i) {
@@ -337,9 +360,9 @@ void writeDesignReport(const design::DesignedRobot& d, const json& summary,
   json data = summary;
   data["date"] = today();
   data["design"] = dd;
-  data["cover_image"] = dd.contains("skeletal_line") ? dd["skeletal_line"]["fit_image"]
-                                                      : json(render(report::partsScene(d, skin),
-                                                                    "skeleton_in_skin"));
+  data["cover_image"] = dd.contains("skeletal_line")
+                            ? dd["skeletal_line"]["fit_image"]
+                            : json(render(report::partsScene(d, skin), "skeleton_in_skin"));
   data["run_dir"] = fs::absolute(out_dir).lexically_normal().string();
   data["joint_table"] = jointTable(r);
   data["link_table"] = linkTable(r);
@@ -348,20 +371,21 @@ void writeDesignReport(const design::DesignedRobot& d, const json& summary,
     stage_times.push_back({{"stage", k}, {"seconds", rnd(v, 2)}});
   data["stage_times"] = stage_times;
   json mass_rows = json::array();
-  for (const auto& [key, label] :
-       std::vector<std::pair<std::string, std::string>>{{"printed_parts", "printed parts (resin)"},
-                                                         {"servos", "servos"},
-                                                         {"bracing_units", "bracing units (resin)"},
-                                                         {"screws", "screws"},
-                                                         {"skin", "skin (tetrahedral shell)"},
-                                                         {"payload", "payload (controller, battery)"}})
+  for (const auto& [key, label] : std::vector<std::pair<std::string, std::string>>{
+           {"printed_parts", "printed parts (resin)"},
+           {"servos", "servos"},
+           {"bracing_units", "bracing units (resin)"},
+           {"screws", "screws"},
+           {"skin", "skin (tetrahedral shell)"},
+           {"payload", "payload (controller, battery)"}})
     mass_rows.push_back({{"part", label}, {"mass_kg", summary["mass_breakdown_kg"][key]}});
   data["mass_table"] = mass_rows;
   data["has_mass_table"] = true;
   json missing = json::array();
   missing.push_back({{"stage", "motion"},
-                     {"sentence", "space-time and frame-by-frame optimization (torque curves, COP, "
-                                  "support polygons) are not part of a design run"}});
+                     {"sentence",
+                      "space-time and frame-by-frame optimization (torque curves, COP, "
+                      "support polygons) are not part of a design run"}});
   data["missing_stages"] = missing;
 
   report::LinePlot hist;

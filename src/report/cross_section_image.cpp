@@ -60,7 +60,8 @@ Image drawCrossSection(const design::CrossSection& cut, const CrossSectionImageO
     std::vector<cv::Point> pts;
     for (const Vec2& q : p.points) pts.push_back(px(q));
     const double t = (p.thickness_m - o.thickness_min_m) / (o.thickness_max_m - o.thickness_min_m);
-    const cv::Scalar col = bgr(render::colorMapRgb(render::ColorMap::kViridis, std::clamp(t, 0.0, 1.0)));
+    const cv::Scalar col =
+        bgr(render::colorMapRgb(render::ColorMap::kViridis, std::clamp(t, 0.0, 1.0)));
     cv::fillConvexPoly(img, pts, col, cv::LINE_AA, kShift);
   }
   for (const auto& seg : cut.outer_segments)

@@ -42,16 +42,15 @@ void addLinkSegments(render::Scene& scene, const design::RobotSpec& robot, doubl
 
 Vec3 categoryColour(int k) {
   // Okabe-Ito without yellow, then a few darker tones (RGB 0..1).
-  static const std::array<Vec3, 10> kColours = {
-      Vec3(0.90, 0.62, 0.00), Vec3(0.34, 0.71, 0.91), Vec3(0.00, 0.62, 0.45),
-      Vec3(0.00, 0.45, 0.70), Vec3(0.84, 0.37, 0.00), Vec3(0.80, 0.47, 0.65),
-      Vec3(0.30, 0.30, 0.30), Vec3(0.55, 0.35, 0.15), Vec3(0.45, 0.60, 0.15),
-      Vec3(0.55, 0.20, 0.45)};
+  static const std::array<Vec3, 10> kColours = {Vec3(0.90, 0.62, 0.00), Vec3(0.34, 0.71, 0.91),
+                                                Vec3(0.00, 0.62, 0.45), Vec3(0.00, 0.45, 0.70),
+                                                Vec3(0.84, 0.37, 0.00), Vec3(0.80, 0.47, 0.65),
+                                                Vec3(0.30, 0.30, 0.30), Vec3(0.55, 0.35, 0.15),
+                                                Vec3(0.45, 0.60, 0.15), Vec3(0.55, 0.20, 0.45)};
   return kColours[static_cast<size_t>(((k % 10) + 10) % 10)];
 }
 
-render::Scene skeletalLineScene(const design::RobotSpec& robot,
-                                std::shared_ptr<const TriMesh> body,
+render::Scene skeletalLineScene(const design::RobotSpec& robot, std::shared_ptr<const TriMesh> body,
                                 const design::SkeletalLine& line) {
   render::Scene scene;
   groundFor(scene, *body);

@@ -15,8 +15,7 @@ Vec3 categoryColour(int k);
 
 /// The skeletal line (one colour per branch: torso, four limbs, head, tail) inside the
 /// translucent body, with a sphere at every joint of the skeleton.
-render::Scene skeletalLineScene(const design::RobotSpec& robot,
-                                std::shared_ptr<const TriMesh> body,
+render::Scene skeletalLineScene(const design::RobotSpec& robot, std::shared_ptr<const TriMesh> body,
                                 const design::SkeletalLine& line);
 
 /// The printed parts (links with motor bays, servos, bracing units) inside the translucent
