@@ -24,6 +24,35 @@ std::string fmt(double v, int prec = 3) {
   return b;
 }
 
+/// Taubin smoothing (lambda 0.5, mu -0.53, uniform weights): removes the spikes and creases
+/// a repaired scan can keep (e.g. where a self-intersecting tail was cut loose) without
+/// shrinking the body.
+void taubinSmooth(TriMesh& m, int iterations) {
+  std::vector<std::vector<int>> nbr(static_cast<size_t>(m.numVertices()));
+  for (int f = 0; f < m.numFaces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      nbr[static_cast<size_t>(m.F(f, k))].push_back(m.F(f, (k + 1) % 3));
+      nbr[static_cast<size_t>(m.F(f, (k + 1) % 3))].push_back(m.F(f, k));
+    }
+  for (auto& n : nbr) {
+    std::sort(n.begin(), n.end());
+    n.erase(std::unique(n.begin(), n.end()), n.end());
+  }
+  MatX3 next = m.V;
+  for (int it = 0; it < 2 * iterations; ++it) {
+    const double w = it % 2 == 0 ? 0.5 : -0.53;
+    for (int v = 0; v < m.numVertices(); ++v) {
+      const auto& n = nbr[static_cast<size_t>(v)];
+      if (n.empty()) continue;
+      Vec3 c = Vec3::Zero();
+      for (int u : n) c += m.V.row(u).transpose();
+      c /= static_cast<double>(n.size());
+      next.row(v) = m.V.row(v) + w * (c.transpose() - m.V.row(v));
+    }
+    m.V = next;
+  }
+}
+
 /// The skin's outer surface at about `surface_vertices` vertices and the SkinBody under it.
 void buildOuterSurface(const RobotSpec& robot, int surface_vertices, DesignedRobot& out,
                        std::unique_ptr<BodyShape>& shape,
@@ -37,6 +66,7 @@ void buildOuterSurface(const RobotSpec& robot, int surface_vertices, DesignedRob
   } else {
     // A mesh body: isotropic remeshing to the resolution (faces = 2 V - 4 for genus 0).
     out.smooth_surface = mesh::remeshToFaceCount(robot.body_mesh, 2 * surface_vertices - 4);
+    taubinSmooth(out.smooth_surface, 10);
     // The thin-part clamp samples the distance to the surface the shell is built on.
     body_distance = std::make_shared<mesh::MeshDistance>(out.smooth_surface);
   }

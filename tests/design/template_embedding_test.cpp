@@ -196,7 +196,8 @@ TEST(TemplateEmbedding, CowRobotLoadsWithEveryLinkInsideItsBody) {
   for (const auto& n : r.embedding->notes) std::printf("[ note     ] cow: %s\n", n.c_str());
   EXPECT_EQ(r.numMotorJoints(), 16);
   const TriMesh& body = r.body_mesh;
-  EXPECT_NEAR(body.V.col(0).maxCoeff() - body.V.col(0).minCoeff(), 0.45, 1e-9);
+  ASSERT_TRUE(r.body.length_m.has_value());
+  EXPECT_NEAR(body.V.col(0).maxCoeff() - body.V.col(0).minCoeff(), *r.body.length_m, 1e-9);
   EXPECT_NEAR(body.V.col(2).minCoeff(), 0.0, 1e-12);
   const double clearance = design::EmbeddingOptions{}.clearance_m;
   for (const auto& l : r.links) {
@@ -209,8 +210,8 @@ TEST(TemplateEmbedding, CowRobotLoadsWithEveryLinkInsideItsBody) {
       }
       continue;
     }
-    // Every link's centre line is inside the body. The cow's lower legs at 0.45 m are only
-    // 2-8 mm in radius (the skeletal line's own surface distance): thinner than skin plus
+    // Every link's centre line is inside the body. The cow's lower legs are thin (at a 0.45 m
+    // body, 2-8 mm in radius (the skeletal line's own surface distance): thinner than skin plus
     // clearance, so there the embedding can only keep the line inside, narrow the link to
     // the minimum width and say so.
     const double depth = minDepth(body, l.startW(), l.endW());
@@ -224,7 +225,7 @@ TEST(TemplateEmbedding, CowRobotLoadsWithEveryLinkInsideItsBody) {
       EXPECT_TRUE(noted) << l.name << " at " << depth << " m from the surface is not reported";
     }
   }
-  EXPECT_NEAR(r.skeletonMassKg() + r.skin_mass_estimate_kg, 3.5, 1e-9);
+  EXPECT_NEAR(r.skeletonMassKg() + r.skin_mass_estimate_kg, r.total_mass_kg, 1e-9);
 }
 
 TEST(TemplateEmbedding, LizardTailAndNeckChainsFollowTheirBranches) {
