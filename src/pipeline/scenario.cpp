@@ -67,6 +67,7 @@ Scenario loadScenario(const std::filesystem::path& file) {
   w.kd_nms_per_rad = sim.number("kd_nms_per_rad", 0.0, 1e4, w.kd_nms_per_rad);
   w.skin_damping_per_s = sim.number("skin_damping_per_s", 0.0, 1e3, w.skin_damping_per_s);
   w.newton_iterations = sim.integer("newton_iterations", 1, 100, w.newton_iterations);
+  w.collisions = sim.choice("collisions", {"none", "bracing", "self", "all"}, w.collisions);
   if (sim.has("initial_velocity")) {
     const auto v = sim.numbers("initial_velocity", -100, 100);
     w.initial_velocity = Eigen::Map<const VecX>(v.data(), static_cast<Eigen::Index>(v.size()));

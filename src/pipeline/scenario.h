@@ -49,6 +49,9 @@ struct SimulationWish {
   double kd_nms_per_rad = 0.3;
   double skin_damping_per_s = 2.0;  ///< Rayleigh mass damping of the skin (1/s)
   int newton_iterations = 8;        ///< per step and contact round, [1, 100]
+  /// Skin collision penalties: "none" (default), "bracing" (skin against capsules along the
+  /// printed links), "self" (skin self-collision), "all".
+  std::string collisions = "none";
   VecX initial_velocity;            ///< optional nv generalized velocity at t = 0
 };
 

@@ -22,6 +22,7 @@
 #include "physics/multibody/forward_kinematics.h"
 #include "pipeline/commands.h"
 #include "pipeline/scenario.h"
+#include "pipeline/skin_collisions.h"
 #include "pipeline/skinned_robot.h"
 #include "report/pdf/pdf_writer.h"
 #include "report/plot/line_plot.h"
@@ -170,7 +171,9 @@ int simulateCommand(const SimulateArgs& args) {
   so.rayleigh_alpha_per_s = w.skin_damping_per_s;
   SkinnedRobot sr = [&] {
     ScopedStage st(times, "skin_and_glue");
-    return buildSkinnedRobot(robot, so);
+    SkinnedRobot built = buildSkinnedRobot(robot, so);
+    addSkinCollisions(built, robot, parseSkinCollisions(w.collisions, "simulation.collisions"));
+    return built;
   }();
   const cp::CoupledModel& model = sr.model;
   cp::CoupledData data(model, sr.q0);
@@ -222,6 +225,7 @@ int simulateCommand(const SimulateArgs& args) {
   std::vector<double> step_times, t_series, energy, fn_series, glue_series, pen_series, comz_series;
   std::vector<std::vector<double>> torque_series(static_cast<size_t>(nj));
   double glue_max = 0, pen_max = 0, tau_max = 0;
+  int capsule_contacts_max = 0, self_contacts_max = 0;
   int saturated_steps = 0, unconverged = 0;
   std::string failure;
   mb::Data mbd(model.skeleton);
@@ -232,6 +236,7 @@ int simulateCommand(const SimulateArgs& args) {
     ScopedStage st(times, "simulation");
     for (int s = 0; s < steps; ++s) {
       const double t_next = (s + 1) * model.timestep_s;
+
       if (drive == cp::JointDrive::kTorque)
         act.torque_nm = table ? table->at(t_next) : VecX::Zero(nj);
       else
@@ -250,6 +255,8 @@ int simulateCommand(const SimulateArgs& args) {
       glue_max = std::max(glue_max, rep.glue_violation_max_m);
       pen_max = std::max(pen_max, rep.penetration_max_m);
       saturated_steps += rep.saturated_joints > 0;
+      capsule_contacts_max = std::max(capsule_contacts_max, rep.capsule_contacts);
+      self_contacts_max = std::max(self_contacts_max, rep.self_contacts);
       unconverged += !rep.newton_converged;
       // COM (skeleton + skin) and COP.
       const Vec3 com_sk = mb::centerOfMass(model.skeleton, mbd, data.q);
@@ -447,6 +454,10 @@ int simulateCommand(const SimulateArgs& args) {
   summary["step_time_ms_median"] = std::round(median(step_times) * 1e6) / 1e3;
   summary["glue_violation_max_m"] = glue_max;
   summary["penetration_max_m"] = pen_max;
+  summary["collisions"] = w.collisions;
+  summary["capsules"] = static_cast<int>(model.collision.capsules.size());
+  summary["capsule_contacts_max"] = capsule_contacts_max;
+  summary["self_contacts_max"] = self_contacts_max;
   summary["energy_j"] = energy.empty() ? e0 : energy.back();
   summary["energy_initial_j"] = e0;
   summary["torque_max_nm"] = tau_max;

@@ -16,6 +16,7 @@
 #include "physics/coupling/coupled_step.h"
 #include "physics/multibody/data.h"
 #include "physics/multibody/forward_kinematics.h"
+#include "pipeline/skin_collisions.h"
 #include "pipeline/skinned_robot.h"
 
 namespace {
@@ -83,43 +84,11 @@ void BM_CoupledStep_beetleSize_skinbot(benchmark::State& state) { runLeg(state, 
 /// Capsules along every link's printed segment (startW..endW, radius = half the printed width),
 /// tested against the skin's inner surface; and/or self-collision of the outer surface.
 void addCollisions(pipeline::SkinnedRobot& sr, const design::RobotSpec& robot, int mode) {
-  if (mode <= 0) return;
-  cp::SkinCollisionSettings& c = sr.model.collision;
-  physics::multibody::Data mbd(sr.model.skeleton);
-  physics::multibody::forwardKinematics(sr.model.skeleton, mbd, sr.q0);
-  for (size_t i = 0; i < robot.links.size() && mode <= 2; ++i) {
-    const design::SkeletonLink& l = robot.links[i];
-    if (!(l.length_m > 0) || !(l.width_m > 0)) continue;
-    cp::CapsuleCollider cap;
-    cap.link = static_cast<int>(i);
-    cap.p0_L = mbd.R_WL[i].transpose() * (l.startW() - mbd.p_WL[i]);
-    cap.p1_L = mbd.R_WL[i].transpose() * (l.endW() - mbd.p_WL[i]);
-    cap.radius_m = 0.5 * l.width_m;
-    c.capsules.push_back(cap);
-  }
-  const int n = sr.shell.surface_vertices;
-  std::vector<char> glued(static_cast<size_t>(sr.model.skin.numVertices()), 0);
-  for (const auto& g : sr.model.glue) glued[static_cast<size_t>(g.vertex)] = 1;
-  for (int v = sr.shell.layers * n; v < (sr.shell.layers + 1) * n; ++v)
-    if (!glued[static_cast<size_t>(v)]) c.capsule_vertices.push_back(v);
-  // The printed width can exceed the clearance under the skin: shrink each capsule to 80% of
-  // its distance to the nearest free inner vertex at rest (no contact at rest).
-  for (auto& cap : c.capsules) {
-    const Vec3 a = mbd.p_WL[cap.link] + mbd.R_WL[cap.link] * cap.p0_L;
-    const Vec3 b = mbd.p_WL[cap.link] + mbd.R_WL[cap.link] * cap.p1_L;
-    double dmin = 1e9;
-    for (int v : c.capsule_vertices) {
-      const Vec3 p = sr.shell.tets.V.row(v).transpose();
-      const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
-      dmin = std::min(dmin, (p - (a + t * (b - a))).norm());
-    }
-    cap.radius_m = std::max(1e-3, std::min(cap.radius_m, 0.8 * dmin - c.capsule_margin_m));
-  }
-  if (mode == 3) c.capsule_vertices.clear();
-  if (mode >= 2) {
-    c.self_collision = true;
-    c.self_faces = sr.outer_faces;
-  }
+  // 0 none, 1 bracing capsules, 2 capsules + self-collision, 3 self-collision only.
+  constexpr pipeline::SkinCollisions kModes[] = {
+      pipeline::SkinCollisions::kNone, pipeline::SkinCollisions::kBracing,
+      pipeline::SkinCollisions::kAll, pipeline::SkinCollisions::kSelf};
+  pipeline::addSkinCollisions(sr, robot, kModes[std::clamp(mode, 0, 3)]);
 }
 
 /// Standing beetle held by its servos. Second argument: 0 no collisions, 1 skin-bracing
