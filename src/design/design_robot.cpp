@@ -127,11 +127,16 @@ void applyPartMasses(DesignedRobot& d) {
 /// prism column (outer -> inner vertex), the directions the shell builder smoothed and
 /// fanned so that columns do not cross. Where that self-intersects (columns converging in
 /// thin parts) smaller depths down to `min_depth_m` are tried; empty if none works.
-TriMesh erodedHollow(const SkinShell& shell, double depth_m, double min_depth_m) {
+/// Only inner vertices inside [lo, hi] (m, world) move, so that a crossing far from the part
+/// being trimmed (a thin tail tip) does not stop the erosion near it.
+TriMesh erodedHollow(const SkinShell& shell, double depth_m, double min_depth_m, const Vec3& lo,
+                     const Vec3& hi) {
   for (const double dd : {depth_m, 0.5 * (depth_m + min_depth_m), min_depth_m}) {
     SkinShell deeper = shell;
     for (int k = 0; k < deeper.surface_vertices; ++k) {
       const int vi = deeper.innerVertex(k);
+      const Vec3 p = deeper.tets.V.row(vi).transpose();
+      if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) continue;
       const Vec3 dir = (deeper.tets.V.row(vi) - deeper.tets.V.row(k)).transpose();
       if (dir.norm() > 0) deeper.tets.V.row(vi) += dd * dir.normalized().transpose();
     }
@@ -157,15 +162,18 @@ void fitPartsToHollow(DesignedRobot& d, const TriMesh& hollow, double clearance_
     const ClearanceReport now = skeletonClearance(hollow, probe, clearance_m, spacing_m);
     if (now.ok()) return;
     const double depth = clearance_m + 0.001 * round;
-    const TriMesh eroded = erodedHollow(d.shell, depth, clearance_m + 0.00025);
-    if (eroded.numFaces() == 0) {
-      d.warnings.push_back("the skin's hollow could not be eroded by " + fmt(1e3 * depth, 1) +
-                           " mm to trim the printed parts; parts are not trimmed");
-      return;
-    }
     for (size_t i = 0; i < d.links.size(); ++i) {
       if (now.parts[i].min_clearance_m >= clearance_m) continue;
       LinkPart& part = d.links[i].part;
+      // The hollow eroded around this part only (its box grown by 2 cm).
+      const Vec3 lo = part.mesh_W.V.colwise().minCoeff().transpose() - Vec3::Constant(0.02);
+      const Vec3 hi = part.mesh_W.V.colwise().maxCoeff().transpose() + Vec3::Constant(0.02);
+      const TriMesh eroded = erodedHollow(d.shell, depth, clearance_m + 0.00025, lo, hi);
+      if (eroded.numFaces() == 0) {
+        d.warnings.push_back("the skin's hollow could not be eroded by " + fmt(1e3 * depth, 1) +
+                             " mm around '" + part.link_name + "'; the part is not trimmed");
+        continue;
+      }
       TriMesh trimmed = mesh::meshIntersection(part.mesh_W, eroded);
       if (trimmed.numFaces() == 0) {
         d.warnings.push_back("printed part '" + part.link_name +
@@ -259,13 +267,21 @@ DesignedRobot designRobot(const RobotSpec& robot, const DesignOptions& opt) {
     fitPartsToHollow(d, hollow, clearance, opt.clearance_spacing_m);
     for (size_t i = 0; i < robot.links.size(); ++i) {
       if (glue_points[i].empty()) continue;
-      try {
-        d.links[i].bracing =
-            buildBracingUnit(robot, static_cast<int>(i), d.links[i].part, hollow, glue_points[i],
-                             opt.glue.band_start, opt.glue.band_end, opt.bracing);
-      } catch (const Error& e) {
-        d.warnings.push_back("no bracing unit for link '" + robot.links[i].name +
-                             "' (its mass is missing from the link): " + e.what());
+      // Exact booleans can still leave a zero-area face after rounding; a slightly different
+      // bounding cylinder (one more segment, 0.5 mm more margin) avoids the coincidence.
+      BracingOptions bo = opt.bracing;
+      for (int attempt = 0; attempt < 2 && !d.links[i].bracing; ++attempt) {
+        try {
+          d.links[i].bracing =
+              buildBracingUnit(robot, static_cast<int>(i), d.links[i].part, hollow, glue_points[i],
+                               opt.glue.band_start, opt.glue.band_end, bo);
+        } catch (const Error& e) {
+          if (attempt == 1)
+            d.warnings.push_back("no bracing unit for link '" + robot.links[i].name +
+                                 "' (its mass is missing from the link): " + e.what());
+          bo.cylinder_segments += 1;
+          bo.radial_margin_m += 0.0005;
+        }
       }
     }
   }

@@ -405,6 +405,8 @@ void writeDesignReport(const design::DesignedRobot& d, const json& summary, cons
   hist.series.push_back(s);
   hist.x_min = 0;
   hist.x_max = 180;
+  hist.y_min = 0;
+  hist.y_max = std::max(1.0, 1.1 * *std::max_element(s.y.begin(), s.y.end()));
   hist.legend = false;
 
   const fs::path tpl = design::dataDir() / "report_templates" / "design_report.mustache";

@@ -52,7 +52,7 @@ struct SimulationWish {
   /// Skin collision penalties: "none" (default), "bracing" (skin against capsules along the
   /// printed links), "self" (skin self-collision), "all".
   std::string collisions = "none";
-  VecX initial_velocity;            ///< optional nv generalized velocity at t = 0
+  VecX initial_velocity;  ///< optional nv generalized velocity at t = 0
 };
 
 struct Scenario {

@@ -13,6 +13,8 @@
 
 #include "core/error.h"
 #include "design/fabrication/mold_booleans.h"
+#include "mesh/mesh_check.h"
+#include "mesh/remove_slivers.h"
 
 namespace skinbot::design::fabrication {
 namespace {
@@ -487,6 +489,13 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
       {{BooleanOp::kIntersection, boxMesh(b_lo, hi + pad)}, {BooleanOp::kDifference, key_mesh}},
       "mold half B");
   mold.core = meshBoolean(core_solid, handle_mesh, BooleanOp::kUnion, "mold core");
+  // Rounding the exact results can leave needle faces of zero area (seen on the monster's and
+  // lizard's torso halves): collapse edges below 1 µm per metre of part size.
+  for (TriMesh* m : {&mold.half_a, &mold.half_b, &mold.core}) {
+    const mesh::MeshReport rep = mesh::checkMesh(*m);
+    if (rep.degenerate_faces > 0 && rep.closed() && rep.manifold())
+      *m = mesh::removeSlivers(*m, 1e-6 * std::max((rep.bbox_max - rep.bbox_min).norm(), 1e-3));
+  }
   mold.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   (void)signedVolume;
   return mold;

@@ -12,6 +12,7 @@
 #include "mesh/mesh_boolean.h"
 #include "mesh/mesh_check.h"
 #include "mesh/mesh_primitives.h"
+#include "mesh/remove_slivers.h"
 
 namespace skinbot::design {
 namespace {
@@ -117,7 +118,14 @@ BracingUnit buildBracingUnit(const RobotSpec& robot, int link, const LinkPart& p
   const TriMesh outer = o.gap_m > 0 ? offsetInward(inner_solid, o.gap_m) : inner_solid;
   u.mesh_W = mesh::applyBooleans(outer, steps, "skin inner surface (bracing of '" + l.name + "')");
   if (u.mesh_W.numFaces() > 0) {
-    const mesh::MeshReport rep = mesh::checkMesh(u.mesh_W);
+    mesh::MeshReport rep = mesh::checkMesh(u.mesh_W);
+    if (!rep.watertight() && rep.degenerate_faces > 0 && rep.closed() && rep.manifold()) {
+      // A needle left by rounding the exact result: collapse edges below 1 µm per metre of
+      // part size (far below print resolution) and check again.
+      const double diag = (rep.bbox_max - rep.bbox_min).norm();
+      u.mesh_W = mesh::removeSlivers(u.mesh_W, 1e-6 * std::max(diag, 1e-3));
+      rep = mesh::checkMesh(u.mesh_W);
+    }
     if (!rep.watertight()) {
       std::string msg = "buildBracingUnit: the unit of link '" + l.name + "' is not watertight:";
       for (const std::string& p : rep.problems()) msg += " " + p + ";";
