@@ -207,9 +207,11 @@ int runCommand(const RunArgs& args) {
   stages_missing.push_back(
       {{"stage", "design"},
        {"sentence",
-        "skeletal line and template embedding on user meshes, folding regions, "
-        "clearance check, printable parts and molds (the skin shell, glue vertices "
-        "and sole patches above are built)"}});
+        "skeletal line, template embedding, folding regions, clearance check, printable "
+        "parts, molds and the bill of materials run as `skinbot design " +
+            robot.name +
+            "` and are not yet part of `skinbot run` (the skin shell, glue "
+            "vertices and sole patches above are built)"}});
   stages_missing.push_back(
       {{"stage", "physics"},
        {"sentence", "coupled skeleton + neo-Hookean skin simulation with frictional contact"}});

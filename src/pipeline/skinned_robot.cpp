@@ -6,6 +6,7 @@
 #include "core/log.h"
 #include "core/timer.h"
 #include "design/body_shape.h"
+#include "design/folding_regions.h"
 #include "mesh/remesh_implicit.h"
 #include "physics/fem/fem_model.h"
 
@@ -26,8 +27,16 @@ SkinnedRobot buildSkinnedRobot(const design::RobotSpec& robot, const SkinnedRobo
   mesh::RemeshOptions ro;
   ro.target_vertices = opt.skin_vertices / 2;  // one prism layer: outer + inner surface
   ro.target_edge_length_m = 0.012;
-  const TriMesh outer = mesh::remeshImplicit(shape.shape, ro);
-  out.shell = design::buildSkinShell(outer, shape.shape, robot.skin, robot.foot_zone_height_m);
+  TriMesh outer = mesh::remeshImplicit(shape.shape, ro);
+  if (robot.skin.folding_regions.empty()) {
+    out.shell = design::buildSkinShell(outer, shape.shape, robot.skin, robot.foot_zone_height_m);
+  } else {
+    // Gear-teeth folding regions ([[skin.folding_region]]) are cut before hollowing.
+    design::FoldingReport fr;
+    outer = design::applyFoldingRegions(outer, robot, robot.skin.folding_regions, &fr);
+    out.shell = design::buildSkinShell(outer, design::foldedSkinBody(shape.shape, robot, outer, fr),
+                                       robot.skin, robot.foot_zone_height_m);
+  }
   out.glue = design::findGlueVertices(out.shell, robot, {});
   // Sole patches (5 per foot) are the optimizer's contact groups; the simulation itself uses
   // every foot-zone vertex, so a skin too coarse for patches still simulates.
