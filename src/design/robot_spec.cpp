@@ -99,11 +99,6 @@ std::vector<Vec3> legDirections(const ConfigSection& sk, const std::string& key,
   return out;
 }
 
-Vec3 axisVector(const std::string& a) {
-  Vec3 v = Vec3::Zero();
-  v[a[1] - 'x'] = a[0] == '-' ? -1.0 : 1.0;
-  return v;
-}
 
 /// Reads the body mesh through the intake (repairs what it can, explains what it cannot)
 /// and brings it into the world frame in metres. With up_axis/forward_axis given the mesh

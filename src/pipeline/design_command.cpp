@@ -99,8 +99,8 @@ int designCommand(const DesignArgs& args) {
     if (!d.pieces.empty()) {
       design::fabrication::writeSkinFabrication(out / "skin", d.pieces, d.molds);
       file("skin/", std::to_string(d.pieces.size()) + " skin pieces and " +
-                        std::to_string(4 * d.molds.size()) +
-                        " mold parts (two halves, core per piece ...) as STL");
+                        std::to_string(3 * d.molds.size()) +
+                        " mold parts (two halves and a core per piece) as STL");
     }
   }
 

@@ -39,15 +39,6 @@ std::string vec(const Vec3& p, int prec = 3) {
   return fmt(p.x(), prec) + ", " + fmt(p.y(), prec) + ", " + fmt(p.z(), prec);
 }
 
-std::string today() {
-  std::time_t t = std::time(nullptr);
-  if (const char* e = std::getenv("SOURCE_DATE_EPOCH"); e && *e)
-    t = static_cast<std::time_t>(std::atoll(e));
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d", std::gmtime(&t));
-  return buf;
-}
-
 int totalDihedrals(const design::SkinShellQuality& q) {
   int n = 0;
   for (int c : q.dihedral_histogram) n += c;
@@ -340,7 +331,7 @@ void writeDesignReport(const design::DesignedRobot& d, const json& summary, cons
       const TriMesh& os = d.molds[i].outer_solid;
       if (os.numVertices() > 0) {
         const Vec3 ext = os.V.colwise().maxCoeff() - os.V.colwise().minCoeff();
-        const double wall = 2 * 0.010;
+        const double wall = 2 * design::fabrication::SkinMoldOptions{}.wall_m;
         block = fmt(1e3 * ext.x() + 1e3 * wall, 0) + " x " + fmt(1e3 * ext.y() + 1e3 * wall, 0) +
                 " x " + fmt(1e3 * ext.z() + 1e3 * wall, 0);
       }
@@ -358,7 +349,7 @@ void writeDesignReport(const design::DesignedRobot& d, const json& summary, cons
 
   // The report: the design report template with the design section.
   json data = summary;
-  data["date"] = today();
+  data["date"] = reportDate();
   data["design"] = dd;
   data["cover_image"] = dd.contains("skeletal_line")
                             ? dd["skeletal_line"]["fit_image"]

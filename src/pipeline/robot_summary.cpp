@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <ctime>
 #include <numbers>
 
 namespace skinbot::pipeline {
@@ -18,6 +20,15 @@ std::string axisName(const Vec3& a) {
   return buf;
 }
 }  // namespace
+
+std::string reportDate() {
+  std::time_t t = std::time(nullptr);
+  if (const char* e = std::getenv("SOURCE_DATE_EPOCH"); e && *e)
+    t = static_cast<std::time_t>(std::atoll(e));
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d", std::gmtime(&t));
+  return buf;
+}
 
 json robotSummary(const design::RobotSpec& r, const mesh::MeshReport& body) {
   double printed = 0, motors = 0, payload = 0;

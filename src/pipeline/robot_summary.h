@@ -10,6 +10,10 @@ namespace skinbot::pipeline {
 /// Figures named plainly: robot, joints (motor joints), links, body surface figures,
 /// weight_kg with its breakdown, motor, skin material. Figures of stages that have not run
 /// (skin_vertices, glue_vertices, per_frame_optimization_s) are null, never guessed.
+/// Today as YYYY-MM-DD (UTC) for report covers; SOURCE_DATE_EPOCH (reproducible builds)
+/// fixes it so that reports are deterministic.
+std::string reportDate();
+
 nlohmann::json robotSummary(const design::RobotSpec& robot, const mesh::MeshReport& body);
 
 /// One row per motor joint: joint, link, axis (world, at rest), limits (deg), motor, limit (N·m).

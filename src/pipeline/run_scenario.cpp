@@ -51,16 +51,6 @@ constexpr View kViews[] = {
     {"top", "Top view (orthographic).", report::render::CameraPreset::kTop},
 };
 
-std::string today() {
-  // SOURCE_DATE_EPOCH (reproducible builds) fixes the date for deterministic reports.
-  std::time_t t = std::time(nullptr);
-  if (const char* e = std::getenv("SOURCE_DATE_EPOCH"); e && *e)
-    t = static_cast<std::time_t>(std::atoll(e));
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d", std::gmtime(&t));
-  return buf;
-}
-
 /// Turntable camera: orbit at the perspective preset's distance and elevation.
 report::render::Camera orbitCamera(const report::render::Camera& base, double angle_rad) {
   report::render::Camera c = base;
@@ -224,7 +214,7 @@ int runCommand(const RunArgs& args) {
   if (sc.output.report) {
     ScopedStage st(times, "report");
     json data = summary;
-    data["date"] = today();
+    data["date"] = reportDate();
     data["scenario_description"] = sc.description;
     data["views"] = views;
     json view_rows = json::array();

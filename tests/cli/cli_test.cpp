@@ -8,24 +8,14 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli/cli_util.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string output;
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = std::string(SKINBOT_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using Result = skinbot::test::CliResult;
+Result run(const std::string& args) { return skinbot::test::runSkinbot(args); }
 
 std::string shell(const std::string& cmd) {
   FILE* p = popen((cmd + " 2>&1").c_str(), "r");
@@ -36,12 +26,7 @@ std::string shell(const std::string& cmd) {
   return out;
 }
 
-fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("skinbot_cli_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path freshDir(const std::string& name) { return skinbot::test::freshCliDir(name); }
 
 void write(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
 

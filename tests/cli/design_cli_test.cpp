@@ -12,31 +12,15 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_util.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string output;
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = std::string(SKINBOT_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("skinbot_design_cli_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using Result = skinbot::test::CliResult;
+Result run(const std::string& args) { return skinbot::test::runSkinbot(args); }
+fs::path freshDir(const std::string& name) { return skinbot::test::freshCliDir("design_" + name); }
 
 std::string readText(const fs::path& p) {
   std::ifstream in(p);

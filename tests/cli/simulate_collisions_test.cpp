@@ -9,17 +9,16 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli/cli_util.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
 int runCmd(const std::string& args, std::string* out) {
-  const std::string cmd = std::string(SKINBOT_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (size_t n = fread(buf.data(), 1, buf.size(), p)) out->append(buf.data(), n);
-  const int status = pclose(p);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const auto r = skinbot::test::runSkinbot(args);
+  *out += r.output;
+  return r.code;
 }
 
 std::string scenario(const std::string& collisions) {
