@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 
@@ -13,6 +14,8 @@
 #include "mesh/mesh_distance.h"
 #include "mesh/remesh.h"
 #include "mesh/remesh_implicit.h"
+#include "mesh/surface_dilation.h"
+#include "mesh/surface_smoothing.h"
 
 namespace skinbot::design {
 
@@ -22,35 +25,6 @@ std::string fmt(double v, int prec = 3) {
   char b[64];
   std::snprintf(b, sizeof b, "%.*f", prec, v);
   return b;
-}
-
-/// Taubin smoothing (lambda 0.5, mu -0.53, uniform weights): removes the spikes and creases
-/// a repaired scan can keep (e.g. where a self-intersecting tail was cut loose) without
-/// shrinking the body.
-void taubinSmooth(TriMesh& m, int iterations) {
-  std::vector<std::vector<int>> nbr(static_cast<size_t>(m.numVertices()));
-  for (int f = 0; f < m.numFaces(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      nbr[static_cast<size_t>(m.F(f, k))].push_back(m.F(f, (k + 1) % 3));
-      nbr[static_cast<size_t>(m.F(f, (k + 1) % 3))].push_back(m.F(f, k));
-    }
-  for (auto& n : nbr) {
-    std::sort(n.begin(), n.end());
-    n.erase(std::unique(n.begin(), n.end()), n.end());
-  }
-  MatX3 next = m.V;
-  for (int it = 0; it < 2 * iterations; ++it) {
-    const double w = it % 2 == 0 ? 0.5 : -0.53;
-    for (int v = 0; v < m.numVertices(); ++v) {
-      const auto& n = nbr[static_cast<size_t>(v)];
-      if (n.empty()) continue;
-      Vec3 c = Vec3::Zero();
-      for (int u : n) c += m.V.row(u).transpose();
-      c /= static_cast<double>(n.size());
-      next.row(v) = m.V.row(v) + w * (c.transpose() - m.V.row(v));
-    }
-    m.V = next;
-  }
 }
 
 /// The skin's outer surface at about `surface_vertices` vertices and the SkinBody under it.
@@ -64,9 +38,36 @@ void buildOuterSurface(const RobotSpec& robot, int surface_vertices, DesignedRob
     ro.target_edge_length_m = 0.012;
     out.smooth_surface = mesh::remeshImplicit(shape->shape, ro);
   } else {
-    // A mesh body: isotropic remeshing to the resolution (faces = 2 V - 4 for genus 0).
-    out.smooth_surface = mesh::remeshToFaceCount(robot.body_mesh, 2 * surface_vertices - 4);
-    taubinSmooth(out.smooth_surface, 10);
+    // A mesh body: isotropic remeshing to the resolution (faces = 2 V - 4 for genus 0),
+    // Taubin smoothing, then relaxation of spikes and pinches that no offset direction
+    // leaves inward (they would invert the prisms under them at any thickness).
+    const int faces = 2 * surface_vertices - 4;
+    auto prepare = [&](const TriMesh& body) {
+      out.smooth_surface = mesh::remeshToFaceCount(body, faces);
+      mesh::taubinSmooth(out.smooth_surface, 10);
+      out.surface_relax = mesh::relaxInvisibleVertices(out.smooth_surface);
+    };
+    prepare(robot.body_mesh);
+    if (out.surface_relax.invisible_final > 0) {
+      // Sheets thinner than the mesh resolution (ears, a tail tip) keep knife edges that
+      // relaxing cannot open: dilate the body by half an edge length and mesh it again.
+      const double edge = mesh::triangleQuality(out.smooth_surface).mean_edge_m;
+      out.body_dilation_m = 0.5 * edge;
+      const int before = out.surface_relax.invisible_final;
+      prepare(mesh::dilateSurface(robot.body_mesh, out.body_dilation_m, out.body_dilation_m));
+      out.warnings.push_back(
+          "the body has sheets thinner than the skin mesh resolution (" + std::to_string(before) +
+          " surface vertices had no inward offset direction): the body was dilated by " +
+          fmt(1e3 * out.body_dilation_m, 2) + " mm before meshing the skin");
+    }
+    if (out.surface_relax.relaxed_vertices > 0)
+      out.warnings.push_back(std::to_string(out.surface_relax.relaxed_vertices) +
+                             " vertices of the remeshed body surface were relaxed (moved by up to " +
+                             fmt(1e3 * out.surface_relax.max_move_m, 2) +
+                             " mm) where no inward offset direction existed");
+    if (out.surface_relax.invisible_final > 0)
+      out.warnings.push_back(std::to_string(out.surface_relax.invisible_final) +
+                             " vertices of the body surface still have no inward offset direction");
     // The thin-part clamp samples the distance to the surface the shell is built on.
     body_distance = std::make_shared<mesh::MeshDistance>(out.smooth_surface);
   }
@@ -250,6 +251,10 @@ DesignedRobot designRobot(const RobotSpec& robot, const DesignOptions& opt) {
   {
     ScopedStage st(d.times, "glue");
     d.glue = findGlueVertices(d.shell, robot, opt.glue);
+    for (int l : d.glue.buried_links)
+      d.warnings.push_back("link '" + robot.links[static_cast<size_t>(l)].name +
+                           "' lies inside the skin's hollow, away from the skin: it carries no "
+                           "skin (no glue vertices, no bracing unit)");
     d.skinning = nearestLinkPerVertex(d.shell.tets.V, robot);
     d.soles = findSolePatches(d.outer_surface, robot);
   }
@@ -323,12 +328,32 @@ DesignedRobot designRobot(const RobotSpec& robot, const DesignOptions& opt) {
   }
 
   if (opt.fabrication) {
-    {
-      ScopedStage st(d.times, "pieces");
-      d.pieces = fabrication::splitSkinPieces(d.shell, robot);
+    // A leg-torso cut through a fold of the skin (a cow's flank over a moved knee) can leave
+    // a seam loop whose cap cannot be built: move the cuts towards the feet and try again.
+    const std::array<double, 4> margins = {0.008, 0.02, 0.035, 0.05};
+    for (size_t attempt = 0; attempt < margins.size(); ++attempt) {
+      fabrication::SkinPieceOptions po;
+      po.hip_cut_margin_m = margins[attempt];
+      {
+        ScopedStage st(d.times, "pieces");
+        d.pieces = fabrication::splitSkinPieces(d.shell, robot, po);
+      }
+      ScopedStage st(d.times, "molds");
+      d.molds.clear();
+      try {
+        for (const auto& p : d.pieces) d.molds.push_back(fabrication::buildSkinMold(p));
+        if (attempt > 0)
+          d.warnings.push_back("the leg-torso cuts of the skin pieces were moved " +
+                               fmt(1e3 * po.hip_cut_margin_m, 0) +
+                               " mm beyond where the limbs merge into the body (closer cuts gave "
+                               "a seam whose mold cap could not be built)");
+        break;
+      } catch (const Error& e) {
+        if (attempt + 1 == margins.size()) throw;
+        log::info("design: molds with leg cuts " + fmt(1e3 * po.hip_cut_margin_m, 0) +
+                  " mm beyond the merge failed (" + e.what() + "); moving the cuts");
+      }
     }
-    ScopedStage st(d.times, "molds");
-    for (const auto& p : d.pieces) d.molds.push_back(fabrication::buildSkinMold(p));
   }
   for (const auto& w : d.warnings) log::warn("design: " + w);
   return d;

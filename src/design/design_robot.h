@@ -32,6 +32,7 @@
 #include "design/skeletal_line.h"
 #include "design/skin_shell.h"
 #include "design/sole_patches.h"
+#include "mesh/surface_smoothing.h"
 
 namespace skinbot::design {
 
@@ -62,6 +63,11 @@ struct DesignedRobot {
   std::optional<SkeletalLine> skeletal_line;
   TriMesh smooth_surface;  ///< the skin's outer surface before folding (m, world, rest)
   TriMesh outer_surface;   ///< after folding: the skin shell's outer surface
+  /// Vertices of the remeshed surface relaxed because no offset direction left them inward
+  /// (spikes and pinches of a scan; see mesh::relaxInvisibleVertices).
+  mesh::VisibilityRelaxReport surface_relax;
+  /// > 0 when the body had sheets too thin for the skin mesh and was dilated by this (m).
+  double body_dilation_m = 0;
   FoldingReport folding;
   SkinShell shell;
   GlueVertices glue;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "mesh/winding_number.h"
 
 namespace skinbot::design {
 
@@ -89,6 +90,11 @@ GlueVertices findGlueVertices(const SkinShell& shell, const RobotSpec& robot,
     cand[static_cast<size_t>(l)].push_back({first_inner + i, t, d, 0, 0});
   }
 
+  TriMesh hollow;  // the skin's inner surface (faces towards the skin; winding -1 inside)
+  if (opt.allow_buried_links) {
+    hollow.V = shell.tets.V;
+    hollow.F = shell.inner_faces;
+  }
   GlueVertices out;
   out.count_per_link.assign(static_cast<size_t>(nl), 0);
   out.ring_radius_m.assign(static_cast<size_t>(nl), 0.0);
@@ -98,6 +104,15 @@ GlueVertices findGlueVertices(const SkinShell& shell, const RobotSpec& robot,
     if (!skinned[static_cast<size_t>(l)]) continue;
     const SkeletonLink& link = robot.links[static_cast<size_t>(l)];
     std::vector<Candidate>& c = cand[static_cast<size_t>(l)];
+    if (c.empty() && opt.allow_buried_links) {
+      // A link deep inside the hollow (a hip inside a large torso) has other links' skin all
+      // around it: it carries none. Only a link outside the body is an error.
+      const Vec3 mid = 0.5 * (link.startW() + link.endW());
+      if (std::abs(mesh::windingNumber(hollow, mid)) > 0.5) {
+        out.buried_links.push_back(l);
+        continue;
+      }
+    }
     if (c.empty())
       throwBadInput(
           "findGlueVertices: link '" + link.name + "' of robot '" + robot.name +

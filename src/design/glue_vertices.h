@@ -20,6 +20,9 @@ struct GlueOptions {
   int count_per_link = 11;  ///< glue vertices chosen per link (> 0); fewer if fewer touch the ring
   /// Links that carry no skin (no glue expected), by name. All other links must get glue.
   std::vector<std::string> links_without_skin;
+  /// A link with no inner skin vertex near its band whose midpoint lies inside the skin's
+  /// hollow (e.g. a hip inside a large torso) carries no skin instead of being an error.
+  bool allow_buried_links = true;
 };
 
 /// One glue vertex: a skin vertex rigidly attached to a link.
@@ -36,6 +39,8 @@ struct GlueVertices {
   std::vector<GlueVertex> vertices;   ///< grouped by link (ascending), then by skin vertex
   std::vector<int> count_per_link;    ///< #links
   std::vector<double> ring_radius_m;  ///< #links: bracing ring radius (0 for links without skin)
+  /// Links found inside the hollow, away from the skin (ascending; see allow_buried_links).
+  std::vector<int> buried_links;
 };
 
 /// Distance (m) from p to the link's printed segment [startW(), endW()] at rest; `t` (if not
@@ -53,7 +58,7 @@ VecXi nearestLinkPerVertex(const MatX3& V, const RobotSpec& robot);
 /// count_per_link are picked spread around the link: one per angular sector about the link
 /// direction (the best score = axial offset from the band centre + radial excess over the
 /// ring radius), the rest by score. Throws Error(kBadInput) naming the link if a skinned
-/// link gets no glue vertex, or for bad options / unknown link names. Deterministic.
+/// link outside the hollow gets no glue vertex, or for bad options / unknown link names. Deterministic.
 GlueVertices findGlueVertices(const SkinShell& shell, const RobotSpec& robot,
                               const GlueOptions& options = {});
 

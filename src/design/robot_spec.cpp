@@ -321,6 +321,15 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
     eo.foot_thickness_m = r.skin.foot_thickness_m;
     eo.clearance_m = e.number("clearance_m", 0.0, 0.05, eo.clearance_m);
     eo.default_max_width_m = std::max(r.motor.size_m.x(), r.motor.size_m.z()) + 0.004;
+    // A servo lies with its longest side along the leg: its cross-section across the leg
+    // is the other two sides.
+    {
+      Vec3 m = r.motor.size_m;
+      std::sort(m.data(), m.data() + 3);
+      eo.servo_fit_radius_m =
+          e.boolean("fit_servos", true) ? 0.5 * std::hypot(m[0], m[1]) : 0.0;
+      eo.min_joint_spacing_m = m[2];
+    }
     if (sk.has("leg_link_widths_m"))
       eo.max_leg_link_widths_m = legNumbers(sk, "leg_link_widths_m", 0.002, 1.0, tpl);
     if (e.has("front_left_hip_m")) eo.front_left_hip_W = e.vec3("front_left_hip_m", -10, 10);
@@ -500,7 +509,9 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
       min_z = std::min(min_z, l.endW().z());
       if (l.leg_link_index == static_cast<int>(tpl.leg.size()) - 1) ankle_z = l.p_WJ.z();
     }
-  r.root_height_m = -min_z + r.skin.foot_thickness_m;
+  // An embedded skeleton sits at the body's torso height (its feet may end above the
+  // ground where a bent leg shortened them).
+  r.root_height_m = emb ? emb->p_WTorso.z() : -min_z + r.skin.foot_thickness_m;
   for (auto& l : r.links) l.p_WJ.z() += r.root_height_m;
   r.foot_zone_height_m = ankle_z + r.root_height_m;
 

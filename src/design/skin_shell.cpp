@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "mesh/mesh_check.h"
+#include "mesh/surface_smoothing.h"
 
 namespace skinbot::design {
 namespace {
@@ -225,16 +226,9 @@ class ShellBuilder {
   void computeOffset(int v) {
     // At a sharp tip the (smoothed) normal may not see every adjacent face; tilt it towards
     // the worst face until it does (prisms with d . n_face <= 0 invert at any thickness).
-    Vec3 d = vn_.row(v).transpose();
-    for (int it = 0; it < 20; ++it) {
-      double worst = 2;
-      int wf = -1;
-      for (int f : vfaces_[static_cast<size_t>(v)])
-        if (d.dot(fn_.row(f)) < worst) worst = d.dot(fn_.row(f)), wf = f;
-      if (worst >= kMinVisibility) break;
-      d = (d + 0.5 * fn_.row(wf).transpose()).normalized();
-    }
-    vn_.row(v) = d.transpose();
+    std::vector<Vec3> normals;
+    for (int f : vfaces_[static_cast<size_t>(v)]) normals.emplace_back(fn_.row(f).transpose());
+    vn_.row(v) = mesh::visibleDirection(normals, vn_.row(v).transpose(), kMinVisibility).transpose();
     double min_dot = 1.0;
     for (int f : vfaces_[static_cast<size_t>(v)])
       min_dot = std::min(min_dot, vn_.row(v).dot(fn_.row(f)));

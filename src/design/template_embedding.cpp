@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <optional>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -76,6 +77,9 @@ double axisHeightAt(const SkeletalBranch& axis, double x) {
   }
   return best;
 }
+
+/// A foot link shortened to stay inside a bent leg keeps room for a beam this wide (m).
+constexpr double kMinShortenedWidth = 0.008;
 
 std::string fmtMm(double m) {
   char b[32];
@@ -183,18 +187,90 @@ EmbeddedSkeleton embedTemplate(const SkeletonTemplate& tpl, const TriMesh& body,
   const size_t nl = tpl.leg.size();
   double rel_sum = 0;
   for (const auto& l : tpl.leg) rel_sum += l.relative_length;
+  struct FitMove {
+    size_t joint;       // template leg index whose joint moved
+    double moved_m;     // how far up the limb
+    bool fits;          // whether a fitting point was found
+    double room_m;      // body depth left for the servo there (minus skin and clearance)
+  };
+  std::array<std::vector<FitMove>, 4> fit_moves;
   auto joints = [&](int q) {
     std::vector<Vec3> P{hipOf(q)};
     const LegPath& lp = paths[static_cast<size_t>(q)];
     // The polyline beyond the exit, from the hip on (skip points the hip already passed).
     for (const Vec3& p : lp.rest_W) P.push_back(p);
     const double S = polylineLength(P);
-    std::vector<Vec3> J{P.front()};
-    double s = 0;
-    for (size_t k = 0; k < nl; ++k) {
-      s += tpl.leg[k].relative_length / rel_sum * S;
-      J.push_back(k + 1 == nl ? P.back() : along(P, s));
+    std::vector<double> at{0.0};  // arc length of each joint, then of the foot tip
+    for (size_t k = 0; k < nl; ++k)
+      at.push_back(k + 1 == nl ? S : at.back() + tpl.leg[k].relative_length / rel_sum * S);
+    // Servo fit: a joint whose servo does not fit where the template puts it moves up the
+    // limb to the farthest point where it does (thin lower legs of a scanned animal); if
+    // there is no such point below the joint above it, that joint moves up too, if that
+    // makes room for both.
+    if (opt.servo_fit_radius_m > 0) {
+      const double need = opt.servo_fit_radius_m + margin;
+      // The servo body runs from about a quarter of its length below the joint (the
+      // shaft sits off its centre) to three quarters above it, into the parent link.
+      const double L = opt.min_joint_spacing_m;
+      auto fits = [&](double s) {
+        for (double t : {-0.75, -0.5, -0.25, 0.0, 0.25})
+          if (dist.depth(along(P, std::clamp(s + t * L, 0.0, S))) < need) return false;
+        return true;
+      };
+      auto gap = [&](size_t k) {  // least spacing between joints k - 1 and k
+        return std::min(L, tpl.leg[k - 1].relative_length / rel_sum * S);
+      };
+      // Farthest s in [lo, hi] (scanning down from hi) with pred(s); nullopt if none.
+      auto farthest = [&](double lo, double hi, const auto& pred) -> std::optional<double> {
+        constexpr int kSteps = 64;
+        for (int i = 0; i <= kSteps; ++i) {
+          const double s = hi - (hi - lo) * i / kSteps;
+          if (pred(s)) return s;
+        }
+        return std::nullopt;
+      };
+      // The last link runs straight from its joint to the foot tip: where the body's leg
+      // bends (a cow's hock) a joint moved up for its servo must still see the tip along a
+      // line inside the leg.
+      auto footSeen = [&](double s) {
+        const Vec3 a = along(P, s), b = P.back();
+        for (int i = 1; i < 20; ++i)
+          if (dist.depth(a + (i / 20.0) * (b - a)) < margin) return false;
+        return true;
+      };
+      auto ok = [&](size_t k, double s) { return fits(s) && (k + 1 < nl || footSeen(s)); };
+      const std::vector<double> nominal = at;
+      for (size_t k = 1; k < nl; ++k) {
+        if (ok(k, at[k])) continue;
+        // Prefer a point where the foot tip stays in view; else one where the servo fits
+        // (the foot link is shortened below).
+        bool placed = false;
+        for (int pass = 0; pass < 2 && !placed; ++pass) {
+          auto good = [&](size_t kk, double x) { return pass == 0 ? ok(kk, x) : fits(x); };
+          if (auto s = farthest(at[k - 1] + gap(k), at[k], [&](double x) { return good(k, x); })) {
+            at[k] = *s;
+            placed = true;
+          } else if (k >= 2) {
+            // Move joint k - 1 up as well: both must fit, gap(k) apart.
+            const double lo = at[k - 2] + gap(k - 1) + gap(k);
+            if (auto s2 = farthest(lo, at[k], [&](double x) {
+                  return good(k, x) && good(k - 1, x - gap(k));
+                })) {
+              at[k] = *s2;
+              at[k - 1] = std::min(at[k - 1], *s2 - gap(k));
+              placed = true;
+            }
+          }
+        }
+        if (!placed) at[k] = at[k - 1] + gap(k);
+      }
+      for (size_t k = 1; k < nl; ++k)
+        if (at[k] != nominal[k])
+          fit_moves[static_cast<size_t>(q)].push_back(
+              {k, nominal[k] - at[k], fits(at[k]), dist.depth(along(P, at[k])) - margin});
     }
+    std::vector<Vec3> J;
+    for (size_t k = 0; k <= nl; ++k) J.push_back(k == nl ? P.back() : along(P, at[k]));
     for (Vec3& j : J) {
       j -= c;
       if (q % 2 == 1) j = mirror(j);
@@ -203,8 +279,49 @@ EmbeddedSkeleton embedTemplate(const SkeletonTemplate& tpl, const TriMesh& body,
   };
   auto embedLeg = [&](int left, const char* which) {
     const std::vector<Vec3> JL = joints(left), JR = joints(left + 1);
+    // Right legs mirror the left ones: each joint is the point between the left leg's and the
+    // mirrored right leg's that lies deepest inside both (their mean for a symmetric body).
     std::vector<Vec3> J(JL.size());
-    for (size_t k = 0; k < J.size(); ++k) J[k] = 0.5 * (JL[k] + JR[k]);
+    for (size_t k = 0; k < J.size(); ++k) {
+      double best = -std::numeric_limits<double>::infinity();
+      for (double w : {0.5, 0.375, 0.625, 0.25, 0.75, 0.0, 1.0}) {
+        const Vec3 p = (1 - w) * JL[k] + w * JR[k];
+        const double d = std::min(dist.depth(c + p), dist.depth(c + mirror(p)));
+        if (d > best + 1e-4) best = d, J[k] = p;
+      }
+    }
+    const double apart = (JL.back() - JR.back()).norm();
+    if (apart > 2 * margin)
+      out.notes.push_back(std::string(which) + " legs: the body's left and right feet are " +
+                          fmtMm(apart) +
+                          " apart from mirror images (an asymmetric stance); the mirrored "
+                          "skeleton takes, joint by joint, the point between them deepest "
+                          "inside both");
+    // The last link runs straight to the foot tip; where the body's leg bends (a cow's
+    // hock, above which the ankle moved for its servo) that line leaves the leg: shorten
+    // the link until its centre line keeps skin + clearance inside on both sides. The
+    // skeleton keeps the torso's height (EmbeddedSkeleton::p_WTorso), not the foot tip's.
+    {
+      const Vec3 a = J[nl - 1], full = J[nl] - J[nl - 1];
+      auto inside = [&](double lambda) {
+        // Up to 90 % of the way: the tip itself sits in the sole, foot_thickness_m deep.
+        for (int i = 1; i <= 18; ++i) {
+          const Vec3 p = a + (lambda * i / 20.0) * full;
+          const double need = margin + 0.5 * kMinShortenedWidth;
+          if (dist.depth(c + p) < need || dist.depth(c + mirror(p)) < need) return false;
+        }
+        return true;
+      };
+      double lambda = 1.0;
+      while (lambda > 0.1 && !inside(lambda)) lambda -= 0.025;
+      if (lambda < 1.0) {
+        J[nl] = a + lambda * full;
+        out.notes.push_back(std::string(which) + " " + tpl.leg[nl - 1].name + ": shortened by " +
+                            fmtMm((1 - lambda) * full.norm()) +
+                            " to stay inside the body's bent leg; the skin below it (to the "
+                            "sole) is carried by the rubber alone");
+      }
+    }
     EmbeddedLeg leg;
     leg.hip_m = J[0];
     for (size_t k = 0; k < nl; ++k) {
@@ -215,7 +332,8 @@ EmbeddedSkeleton embedTemplate(const SkeletonTemplate& tpl, const TriMesh& body,
       leg.directions.push_back(d);
       double r = std::numeric_limits<double>::max();
       for (int side = 0; side < 2; ++side)
-        for (double t : {0.2, 0.35, 0.5, 0.65, 0.8}) {
+        // The middle of the link: a tapering end (a hoof) is left to the part trimming.
+        for (double t : {0.35, 0.5, 0.65}) {
           Vec3 p = J[k] + t * len * d;
           Vec3 dd = d;
           if (side) p = mirror(p), dd = mirror(dd);
@@ -236,6 +354,15 @@ EmbeddedSkeleton embedTemplate(const SkeletonTemplate& tpl, const TriMesh& body,
   };
   out.front = embedLeg(0, "front");
   out.rear = embedLeg(2, "rear");
+  for (int q = 0; q < 4; ++q)
+    for (const FitMove& m : fit_moves[static_cast<size_t>(q)])
+      out.notes.push_back(
+          std::string(kLegNames[static_cast<size_t>(q)]) + " " + tpl.leg[m.joint].joint +
+          ": moved " + fmtMm(m.moved_m) + " up the limb " +
+          (m.fits ? "to where its servo fits ("
+                  : "but found no point below the joint above it where its servo fits (") +
+          fmtMm(m.room_m) + " of body depth for a " + fmtMm(opt.servo_fit_radius_m) +
+          " servo half-diagonal)");
 
   // ---- tail and neck: straight chains from the torso box end to the branch tip ----
   auto chain = [&](const std::optional<SkeletalBranch>& br, int joints_n, double sign,

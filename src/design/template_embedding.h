@@ -27,6 +27,14 @@ struct EmbeddingOptions {
   /// half-height at the torso centre, then shrinks until it is inside with
   /// skin_thickness_m + clearance_m to spare. (0, 1].
   double torso_width_fraction = 0.6, torso_height_fraction = 0.4;
+  /// Servo fit: where a leg joint's servo would come closer to the skin than this radius
+  /// (m, >= 0; the half-diagonal of the servo's cross-section across the leg) plus
+  /// skin_thickness_m + clearance_m, the joint moves up its limb (towards the hip) to the
+  /// farthest point where it fits, keeping min_joint_spacing_m (>= 0; the servo's length: its
+  /// body is checked from 3/4 of it above the joint to 1/4 below) after the joint above it
+  /// (or the template's spacing, if shorter). servo_fit_radius_m = 0 disables the search.
+  double servo_fit_radius_m = 0;
+  double min_joint_spacing_m = 0;
   /// Overrides (world frame, m): the left hips; the right ones are their mirror images.
   std::optional<Vec3> front_left_hip_W, rear_left_hip_W;
 };

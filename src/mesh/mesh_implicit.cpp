@@ -26,44 +26,50 @@ constexpr std::array<std::array<int, 4>, 6> kKuhnTets = {{
 
 }  // namespace
 
-TriMesh meshImplicit(const ImplicitShape& shape, const ImplicitMeshOptions& opt) {
-  if (shape.primitives.empty()) throwBadInput("implicit shape has no primitives");
-  if (!(opt.cell_size_m > 0)) throwBadInput("implicit mesher: cell_size_m must be > 0");
-  Vec3 lo, hi;
-  shape.bounds(lo, hi);
-  const double h = opt.cell_size_m;
-  lo -= Vec3::Constant(2 * h);
-  hi += Vec3::Constant(2 * h);
-  const Eigen::Vector3i n = ((hi - lo) / h).array().ceil().cast<int>() + 1;
-  const long long total = 1LL * n[0] * n[1] * n[2];
+ScalarGrid sampleGrid(const std::function<double(const Vec3&)>& field, const Vec3& lo_in,
+                      const Vec3& hi_in, double h) {
+  if (!(h > 0)) throwBadInput("implicit mesher: cell_size_m must be > 0");
+  ScalarGrid g;
+  g.h = h;
+  g.lo = lo_in - Vec3::Constant(2 * h);
+  const Vec3 hi = hi_in + Vec3::Constant(2 * h);
+  g.n = ((hi - g.lo) / h).array().ceil().cast<int>() + 1;
+  const long long total = 1LL * g.n[0] * g.n[1] * g.n[2];
   if (total > 64'000'000LL)
     throwBadInput("implicit mesher: grid of " + std::to_string(total) +
                   " nodes is too large; increase cell_size_m");
-  auto nodeIndex = [&](int i, int j, int k) -> int64_t { return (1LL * k * n[1] + j) * n[0] + i; };
+  g.f.resize(static_cast<size_t>(total));
+  // Two threads over z-slabs; each value written once: deterministic.
+  auto fill = [&](int k0, int k1) {
+    for (int k = k0; k < k1; ++k)
+      for (int j = 0; j < g.n[1]; ++j)
+        for (int i = 0; i < g.n[0]; ++i)
+          g.f[static_cast<size_t>(g.index(i, j, k))] = field(g.node(i, j, k));
+  };
+  std::thread t(fill, 0, g.n[2] / 2);
+  fill(g.n[2] / 2, g.n[2]);
+  t.join();
+  return g;
+}
+
+TriMesh contourGrid(const ScalarGrid& grid) {
+  const Eigen::Vector3i n = grid.n;
+  const double h = grid.h;
+  const long long total = 1LL * n[0] * n[1] * n[2];
+  if (static_cast<long long>(grid.f.size()) != total)
+    throwInternal("contourGrid: " + std::to_string(grid.f.size()) + " values for " +
+                  std::to_string(total) + " nodes");
+  if (total >= (1LL << 32)) throwInternal("implicit mesher: node index overflow");
+  // Exact zeros would put surface vertices on grid nodes (degenerate faces).
+  std::vector<double> f = grid.f;
+  for (double& v : f)
+    if (std::abs(v) < 1e-9 * h) v = 1e-9 * h;
   auto nodePos = [&](int64_t id) {
     const int i = static_cast<int>(id % n[0]);
     const int j = static_cast<int>((id / n[0]) % n[1]);
     const int k = static_cast<int>(id / (1LL * n[0] * n[1]));
-    return Vec3(lo[0] + i * h, lo[1] + j * h, lo[2] + k * h);
+    return grid.node(i, j, k);
   };
-
-  // Field at every node (two threads over z-slabs; each value written once: deterministic).
-  std::vector<double> f(static_cast<size_t>(total));
-  auto fill = [&](int k0, int k1) {
-    for (int k = k0; k < k1; ++k)
-      for (int j = 0; j < n[1]; ++j)
-        for (int i = 0; i < n[0]; ++i) {
-          double v = shape.eval(Vec3(lo[0] + i * h, lo[1] + j * h, lo[2] + k * h));
-          // Exact zeros would put surface vertices on grid nodes (degenerate faces).
-          if (std::abs(v) < 1e-9 * h) v = 1e-9 * h;
-          f[static_cast<size_t>(nodeIndex(i, j, k))] = v;
-        }
-  };
-  {
-    std::thread t(fill, 0, n[2] / 2);
-    fill(n[2] / 2, n[2]);
-    t.join();
-  }
 
   std::unordered_map<uint64_t, int> edge_vertex;
   std::vector<Vec3> verts;
@@ -84,7 +90,6 @@ TriMesh meshImplicit(const ImplicitShape& shape, const ImplicitMeshOptions& opt)
     if (nrm.dot(outward) < 0) std::swap(b, c);
     faces.push_back({a, b, c});
   };
-  if (total >= (1LL << 32)) throwInternal("implicit mesher: node index overflow");
 
   for (int k = 0; k + 1 < n[2]; ++k)
     for (int j = 0; j + 1 < n[1]; ++j)
@@ -92,7 +97,7 @@ TriMesh meshImplicit(const ImplicitShape& shape, const ImplicitMeshOptions& opt)
         int64_t corner[8];
         bool any_in = false, any_out = false;
         for (int c = 0; c < 8; ++c) {
-          corner[c] = nodeIndex(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
+          corner[c] = grid.index(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
           (f[static_cast<size_t>(corner[c])] < 0 ? any_in : any_out) = true;
         }
         if (!any_in || !any_out) continue;
@@ -133,7 +138,11 @@ TriMesh meshImplicit(const ImplicitShape& shape, const ImplicitMeshOptions& opt)
   mesh.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
   for (size_t t = 0; t < faces.size(); ++t)
     for (int c = 0; c < 3; ++c) mesh.F(static_cast<Eigen::Index>(t), c) = faces[t][c];
+  return mesh;
+}
 
+void smoothOnLevelSet(TriMesh& mesh, const std::function<double(const Vec3&)>& field, double h,
+                      int rounds) {
   // Tangential smoothing + projection onto the level set. A move is kept only if no
   // incident face flips or collapses, so the topology and orientation stay valid.
   const int nv = mesh.numVertices();
@@ -144,9 +153,19 @@ TriMesh meshImplicit(const ImplicitShape& shape, const ImplicitMeshOptions& opt)
     const Vec3 a = V.row(mesh.F(t, 0)), b = V.row(mesh.F(t, 1)), c = V.row(mesh.F(t, 2));
     return Vec3((b - a).cross(c - a));
   };
+  const double gh = 0.05 * h;  // central-difference step of the field's gradient
+  auto gradient = [&](const Vec3& p) {
+    Vec3 g;
+    for (int a = 0; a < 3; ++a) {
+      Vec3 e = Vec3::Zero();
+      e[a] = gh;
+      g[a] = (field(p + e) - field(p - e)) / (2 * gh);
+    }
+    return g;
+  };
   // Gauss-Seidel order: each vertex sees its neighbours' latest positions, and a move
   // is reverted if any incident face would flip or collapse.
-  for (int round = 0; round < opt.smoothing_rounds; ++round) {
+  for (int round = 0; round < rounds; ++round) {
     for (int v = 0; v < nv; ++v) {
       const auto& inc = vf[static_cast<size_t>(v)];
       Vec3 centroid = Vec3::Zero();
@@ -165,10 +184,10 @@ TriMesh meshImplicit(const ImplicitShape& shape, const ImplicitMeshOptions& opt)
       const Vec3 d = centroid - p;
       p += d - d.dot(normal) * normal;
       for (int it = 0; it < 2; ++it) {
-        const Vec3 g = shape.gradient(p, 0.05 * h);
+        const Vec3 g = gradient(p);
         const double g2 = g.squaredNorm();
         if (g2 < 1e-12) break;
-        p -= shape.eval(p) * g / g2;
+        p -= field(p) * g / g2;
       }
       if ((p - old).norm() > h) continue;
       std::vector<Vec3> before;
@@ -185,6 +204,16 @@ TriMesh meshImplicit(const ImplicitShape& shape, const ImplicitMeshOptions& opt)
       }
     }
   }
+}
+
+TriMesh meshImplicit(const ImplicitShape& shape, const ImplicitMeshOptions& opt) {
+  if (shape.primitives.empty()) throwBadInput("implicit shape has no primitives");
+  if (!(opt.cell_size_m > 0)) throwBadInput("implicit mesher: cell_size_m must be > 0");
+  Vec3 lo, hi;
+  shape.bounds(lo, hi);
+  const auto field = [&shape](const Vec3& p) { return shape.eval(p); };
+  TriMesh mesh = contourGrid(sampleGrid(field, lo, hi, opt.cell_size_m));
+  smoothOnLevelSet(mesh, field, opt.cell_size_m, opt.smoothing_rounds);
   return mesh;
 }
 

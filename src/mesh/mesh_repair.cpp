@@ -692,4 +692,24 @@ IntakeReport intakeMesh(TriMesh& mesh, const IntakeOptions& options,
   return Intake(options, source_name).run(mesh);
 }
 
+std::vector<std::array<int, 3>> triangulatePolyline(const std::vector<Vec3>& loop) {
+  std::vector<std::array<int, 3>> out;
+  if (loop.size() < 3) return out;
+  std::vector<Kernel::Point_3> pts;
+  pts.reserve(loop.size());
+  for (const Vec3& p : loop) pts.emplace_back(p.x(), p.y(), p.z());
+  std::vector<CGAL::Triple<int, int, int>> patch;
+  PMP::triangulate_hole_polyline(pts, std::back_inserter(patch));
+  Vec3 want = Vec3::Zero(), got = Vec3::Zero();
+  for (size_t k = 0; k < loop.size(); ++k) want += loop[k].cross(loop[(k + 1) % loop.size()]);
+  for (const auto& t : patch) {
+    out.push_back({t.first, t.second, t.third});
+    got += (loop[static_cast<size_t>(t.second)] - loop[static_cast<size_t>(t.first)])
+               .cross(loop[static_cast<size_t>(t.third)] - loop[static_cast<size_t>(t.first)]);
+  }
+  if (got.dot(want) < 0)
+    for (auto& t : out) std::swap(t[1], t[2]);
+  return out;
+}
+
 }  // namespace skinbot::mesh

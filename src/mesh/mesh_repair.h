@@ -9,6 +9,7 @@
 /// report. Defects that would need a guess about the intended shape (large holes, edges shared by
 /// three or more faces, zero thickness, widespread self-intersections, several comparable
 /// components) throw Error(kBadInput) with a message naming the source, the defect and where it is.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -97,5 +98,12 @@ inline constexpr const char* kDroppedComponentFaces = "faces of dropped componen
 /// after a throw.
 IntakeReport intakeMesh(TriMesh& mesh, const IntakeOptions& options,
                         const std::string& source_name);
+
+/// Triangulates the closed polyline `loop` (>= 3 points, m; first point not repeated) as a
+/// minimal-area patch (CGAL's hole-filling triangulation, which needs no projection plane:
+/// it handles loops that are not simple in any plane). Returns index triples into `loop`,
+/// oriented so their summed area vector points along the loop's own (right-hand rule over
+/// the loop order). Empty if none is found.
+std::vector<std::array<int, 3>> triangulatePolyline(const std::vector<Vec3>& loop);
 
 }  // namespace skinbot::mesh

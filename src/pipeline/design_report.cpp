@@ -153,6 +153,13 @@ json designSummary(const design::DesignedRobot& d) {
                           {"torso_length_m", rnd(s.torso.length(), 4)},
                           {"branches", br}};
   }
+  if (d.robot.embedding)
+    j["embedding"] = {{"seconds", rnd(d.robot.embedding->embedding_s, 3)},
+                      {"notes", d.robot.embedding->notes}};
+  json buried = json::array();
+  for (int l : d.glue.buried_links) buried.push_back(d.robot.links[static_cast<size_t>(l)].name);
+  j["links_without_skin"] = buried;
+  if (d.body_dilation_m > 0) j["body_dilation_m"] = rnd(d.body_dilation_m, 5);
   j["warnings"] = d.warnings;
   return j;
 }
@@ -178,6 +185,8 @@ void writeDesignReport(const design::DesignedRobot& d, const json& summary, cons
   const auto skin = std::make_shared<const TriMesh>(d.outer_surface);
 
   json dd;
+  dd["warnings"] = d.warnings;
+  dd["has_warnings"] = !d.warnings.empty();
   // Intake and skeletal line.
   if (r.body.intake) {
     const auto& in = *r.body.intake;
@@ -195,6 +204,10 @@ void writeDesignReport(const design::DesignedRobot& d, const json& summary, cons
     s["branch_count"] = s["branches"].size();
     s["branch_names"] = names;
     s["embedded"] = r.embedding.has_value();
+    if (r.embedding && !r.embedding->notes.empty()) {
+      s["embedding_notes"] = r.embedding->notes;
+      s["has_embedding_notes"] = true;
+    }
     s["image"] = render(report::skeletalLineScene(r, body, *d.skeletal_line), "skeletal_line");
     s["fit_image"] = render(report::partsScene(d, skin), "skeleton_in_skin");
     dd["skeletal_line"] = s;

@@ -225,6 +225,20 @@ TEST(TemplateEmbedding, CowRobotLoadsWithEveryLinkInsideItsBody) {
       EXPECT_TRUE(noted) << l.name << " at " << depth << " m from the surface is not reported";
     }
   }
+  // Servo fit: every leg servo below the hip sits where the body is at least the servo's
+  // half-diagonal plus skin and clearance deep, or a note says it could not.
+  Vec3 m = r.motor.size_m;
+  std::sort(m.data(), m.data() + 3);
+  const double need = 0.5 * std::hypot(m[0], m[1]) + r.skin.thickness_m + clearance;
+  for (const auto& l : r.links) {
+    if (l.kind != "leg" || !l.motor || l.leg_link_index == 0) continue;
+    const double depth = minDepth(body, l.p_WJ, l.p_WJ, 2);
+    bool noted = false;
+    for (const auto& n : r.embedding->notes)
+      noted |= n.find("does not fit") != std::string::npos ||
+               n.find("found no point") != std::string::npos;
+    if (!noted) EXPECT_GT(depth, 0.9 * need) << l.joint_name << " servo";
+  }
   EXPECT_NEAR(r.skeletonMassKg() + r.skin_mass_estimate_kg, r.total_mass_kg, 1e-9);
 }
 

@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "design/fabrication/mold_booleans.h"
 #include "mesh/mesh_check.h"
+#include "mesh/mesh_repair.h"
 #include "mesh/remove_slivers.h"
 
 namespace skinbot::design::fabrication {
@@ -150,9 +151,76 @@ int rayUpCrossings(const TriMesh& m, const Vec3& p, int skip) {
 /// on the loop's left). Ears whose new edge is already an edge of S (`edges`, undirected,
 /// smaller index first) are skipped, so the cap never duplicates a surface triangle.
 /// Returns false if the projected loop is not a simple polygon.
+bool earClip(const TriMesh& S, const std::vector<int>& loop,
+             const std::set<std::pair<int, int>>& edges, std::vector<std::array<int, 3>>& out,
+             Vec3& normal);
+
+/// Cap of an inner seam loop: ear clipping in the loop's mean plane, or (a loop that is not
+/// simple in that plane, e.g. across a fold of the skin) CGAL's minimal-area hole patch. A
+/// cap must not repeat an edge of the piece's surface: a patch chord that does is split at
+/// a point moved a tenth of the way to the loop's centre, appended to `extra` (cap indices
+/// >= #S.V refer to it).
 bool capTriangles(const TriMesh& S, const std::vector<int>& loop,
                   const std::set<std::pair<int, int>>& edges, std::vector<std::array<int, 3>>& out,
-                  Vec3& normal) {
+                  Vec3& normal, std::vector<Vec3>& extra, int first_extra) {
+  out.clear();
+  if (earClip(S, loop, edges, out, normal)) return true;
+  out.clear();
+  const std::vector<int> poly(loop.rbegin(), loop.rend());
+  std::vector<Vec3> pts;
+  Vec3 centre = Vec3::Zero();
+  for (int v : poly) pts.emplace_back(S.V.row(v).transpose()), centre += pts.back();
+  centre /= static_cast<double>(pts.size());
+  Vec3 area = Vec3::Zero();
+  for (size_t k = 0; k < pts.size(); ++k) area += 0.5 * pts[k].cross(pts[(k + 1) % pts.size()]);
+  if (!(area.norm() > 0)) return false;
+  normal = area.normalized();
+  const auto tris = mesh::triangulatePolyline(pts);
+  if (tris.size() + 2 != pts.size()) return false;
+  const int n = static_cast<int>(poly.size());
+  for (const auto& t : tris)
+    out.push_back({poly[static_cast<size_t>(t[0])], poly[static_cast<size_t>(t[1])],
+                   poly[static_cast<size_t>(t[2])]});
+  auto isChordOnSurface = [&](int pa, int pb) {
+    if (pa >= S.numVertices() || pb >= S.numVertices()) return false;
+    const auto ia = std::find(poly.begin(), poly.end(), pa) - poly.begin();
+    const auto ib = std::find(poly.begin(), poly.end(), pb) - poly.begin();
+    const bool loop_edge = (ia + 1) % n == ib || (ib + 1) % n == ia;
+    return !loop_edge && edges.count({std::min(pa, pb), std::max(pa, pb)}) > 0;
+  };
+  for (bool again = true; again;) {
+    again = false;
+    for (size_t i = 0; i < out.size() && !again; ++i)
+      for (int k = 0; k < 3 && !again; ++k) {
+        const int a = out[i][static_cast<size_t>(k)], b = out[i][static_cast<size_t>((k + 1) % 3)];
+        if (!isChordOnSurface(a, b)) continue;
+        // The other cap triangle on this chord has it as (b, a).
+        size_t j = out.size();
+        int kj = -1;
+        for (size_t q = 0; q < out.size() && j == out.size(); ++q)
+          for (int m = 0; m < 3; ++m)
+            if (out[q][static_cast<size_t>(m)] == b && out[q][static_cast<size_t>((m + 1) % 3)] == a)
+              j = q, kj = m;
+        if (j == out.size()) return false;
+        const Vec3 pa = S.V.row(a).transpose(), pb = S.V.row(b).transpose();
+        const Vec3 mid = 0.5 * (pa + pb);
+        extra.push_back(mid + 0.1 * (centre - mid));
+        const int m = first_extra + static_cast<int>(extra.size()) - 1;
+        const int x = out[i][static_cast<size_t>((k + 2) % 3)];
+        const int y = out[j][static_cast<size_t>((kj + 2) % 3)];
+        out[i] = {a, m, x};
+        out[j] = {b, m, y};
+        out.push_back({m, b, x});
+        out.push_back({m, a, y});
+        again = true;
+      }
+  }
+  return true;
+}
+
+bool earClip(const TriMesh& S, const std::vector<int>& loop,
+             const std::set<std::pair<int, int>>& edges, std::vector<std::array<int, 3>>& out,
+             Vec3& normal) {
   std::vector<int> poly(loop.rbegin(), loop.rend());
   const size_t n = poly.size();
   Vec3 area = Vec3::Zero();
@@ -275,13 +343,21 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
     c /= static_cast<double>(loop.size());
     std::vector<std::array<int, 3>> cap;
     Vec3 nrm;
-    if (!capTriangles(S, loop, surface_edges, cap, nrm))
+    std::vector<Vec3> extra;
+    const bool capped = capTriangles(S, loop, surface_edges, cap, nrm, extra,
+                                     static_cast<int>(outer.V.size()));
+    for (const Vec3& p : extra) {
+      outer.add(p);
+      core.add(p);
+    }
+    if (!capped)
       throwNumerical("buildSkinMold: piece '" + piece.name + "': inner seam loop " +
                      std::to_string(l) + " (" + std::to_string(loop.size()) +
                      " vertices) does not project to a simple polygon; its cap cannot be built");
     Vec3 area = Vec3::Zero();
     for (const auto& t : cap) {
-      const Vec3 a = S.V.row(t[0]), b = S.V.row(t[1]), d = S.V.row(t[2]);
+      const Vec3 a = outer.V[static_cast<size_t>(t[0])], b = outer.V[static_cast<size_t>(t[1])],
+                 d = outer.V[static_cast<size_t>(t[2])];
       area += 0.5 * (b - a).cross(d - a);
     }
     outer.F.insert(outer.F.end(), cap.begin(), cap.end());
@@ -441,7 +517,7 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
         break;
       }
 
-  // ---- cutters, then the parting offset clear of every vertex ----
+  // ---- cutters; the parting offset clear of every vertex, keys and halves below ----
   std::vector<BooleanStep> cavity_steps;
   cavity_steps.push_back({BooleanOp::kDifference, mold.outer_solid});
   auto cylinder = [&](const MoldCylinder& m) {
@@ -454,47 +530,67 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
   cavity_steps.push_back({BooleanOp::kDifference, cylinder(mold.sprue)});
   for (const MoldCylinder& v : mold.vents)
     cavity_steps.push_back({BooleanOp::kDifference, cylinder(v)});
-  {
-    std::vector<const TriMesh*> meshes = {&O};
-    for (const BooleanStep& st : cavity_steps) meshes.push_back(&st.operand);
-    mold.parting_offset_m = partingOffset(meshes, ax, centroid[ax], opt.parting_clearance_m);
-  }
-
-  // ---- keys at the parting face's corners ----
-  mold.key_radius_m = opt.key_radius_m;
-  const int u = (ax + 1) % 3, w = (ax + 2) % 3;
-  const double inset = 0.5 * opt.wall_m;
-  MeshBuilder keys;
-  for (int k = 0; k < 4; ++k) {
-    Vec3 c;
-    c[ax] = mold.parting_offset_m;
-    c[u] = k & 1 ? hi[u] - inset : lo[u] + inset;
-    c[w] = k & 2 ? hi[w] - inset : lo[w] + inset;
-    mold.key_centres_W.push_back(c);
-    addSphere(keys, c, opt.key_radius_m);
-  }
-  const TriMesh key_mesh = keys.build();
-
-  // ---- booleans ----
+  std::vector<const TriMesh*> parting_meshes = {&O};
+  for (const BooleanStep& st : cavity_steps) parting_meshes.push_back(&st.operand);
   const TriMesh cavity = meshBooleanChain(boxMesh(lo, hi), cavity_steps, "mold cavity block");
-  const Vec3 pad = Vec3::Constant(opt.wall_m);
-  Vec3 a_hi = hi + pad, b_lo = lo - pad;
-  a_hi[ax] = mold.parting_offset_m;
-  b_lo[ax] = mold.parting_offset_m;
-  mold.half_a = meshBooleanChain(
-      cavity, {{BooleanOp::kIntersection, boxMesh(lo - pad, a_hi)}, {BooleanOp::kUnion, key_mesh}},
-      "mold half A");
-  mold.half_b = meshBooleanChain(
-      cavity,
-      {{BooleanOp::kIntersection, boxMesh(b_lo, hi + pad)}, {BooleanOp::kDifference, key_mesh}},
-      "mold half B");
-  mold.core = meshBoolean(core_solid, handle_mesh, BooleanOp::kUnion, "mold core");
-  // Rounding the exact results can leave needle faces of zero area (seen on the monster's and
-  // lizard's torso halves): collapse edges below 1 µm per metre of part size.
-  for (TriMesh* m : {&mold.half_a, &mold.half_b, &mold.core}) {
-    const mesh::MeshReport rep = mesh::checkMesh(*m);
-    if (rep.degenerate_faces > 0 && rep.closed() && rep.manifold())
-      *m = mesh::removeSlivers(*m, 1e-6 * std::max((rep.bbox_max - rep.bbox_min).norm(), 1e-3));
+  // Rounding the exact halves can leave zero-area slivers that no cleanup removes; a parting
+  // plane a little to the side avoids the coincidence that made them.
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    const double shift = attempt == 0 ? 0.0 : (attempt == 1 ? 1.0 : -1.0) * 2.3e-3;
+    mold.parting_offset_m =
+        partingOffset(parting_meshes, ax, centroid[ax] + shift, opt.parting_clearance_m);
+    mold.key_centres_W.clear();
+    // Keys at the parting face's corners.
+    mold.key_radius_m = opt.key_radius_m;
+    const int u = (ax + 1) % 3, w = (ax + 2) % 3;
+    const double inset = 0.5 * opt.wall_m;
+    MeshBuilder keys;
+    for (int k = 0; k < 4; ++k) {
+      Vec3 c;
+      c[ax] = mold.parting_offset_m;
+      c[u] = k & 1 ? hi[u] - inset : lo[u] + inset;
+      c[w] = k & 2 ? hi[w] - inset : lo[w] + inset;
+      mold.key_centres_W.push_back(c);
+      addSphere(keys, c, opt.key_radius_m);
+    }
+    const TriMesh key_mesh = keys.build();
+
+    const Vec3 pad = Vec3::Constant(opt.wall_m);
+    Vec3 a_hi = hi + pad, b_lo = lo - pad;
+    a_hi[ax] = mold.parting_offset_m;
+    b_lo[ax] = mold.parting_offset_m;
+    mold.half_a = meshBooleanChain(
+        cavity, {{BooleanOp::kIntersection, boxMesh(lo - pad, a_hi)}, {BooleanOp::kUnion, key_mesh}},
+        "mold half A");
+    mold.half_b = meshBooleanChain(
+        cavity,
+        {{BooleanOp::kIntersection, boxMesh(b_lo, hi + pad)}, {BooleanOp::kDifference, key_mesh}},
+        "mold half B");
+    mold.core = meshBoolean(core_solid, handle_mesh, BooleanOp::kUnion, "mold core");
+    // Rounding the exact results can leave needle faces of zero area (seen on the monster's and
+    // lizard's torso halves): collapse edges below 1 µm per metre of part size, then ten and
+    // a hundred times that while slivers remain, keeping a result only if it stays closed
+    // and manifold. The parts are written as STL (32-bit floats): clean the mesh as it will be
+    // written, so rounding cannot turn a thin face into a zero-area one afterwards.
+    for (TriMesh* m : {&mold.half_a, &mold.half_b, &mold.core}) {
+      m->V = m->V.cast<float>().cast<double>();
+      const mesh::MeshReport rep = mesh::checkMesh(*m);
+      const double size = std::max((rep.bbox_max - rep.bbox_min).norm(), 1e-3);
+      for (double tol = 1e-6 * size; tol <= 1e-4 * size * 1.001; tol *= 10) {
+        const mesh::MeshReport now = mesh::checkMesh(*m);
+        if (now.degenerate_faces == 0 || !now.closed() || !now.manifold()) break;
+        TriMesh cleaned = mesh::removeSlivers(*m, tol);
+        cleaned.V = cleaned.V.cast<float>().cast<double>();
+        const mesh::MeshReport after = mesh::checkMesh(cleaned);
+        if (after.closed() && after.manifold() && after.degenerate_faces < now.degenerate_faces)
+          *m = std::move(cleaned);
+      }
+    }
+
+    bool clean = true;
+    for (const TriMesh* m : {&mold.half_a, &mold.half_b, &mold.core})
+      clean = clean && mesh::checkMesh(*m).watertight();
+    if (clean) break;
   }
   mold.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   (void)signedVolume;

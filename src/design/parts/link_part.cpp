@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <string>
 
@@ -145,6 +146,42 @@ LinkPart buildLinkPart(const RobotSpec& robot, int link, const LinkPartOptions& 
   }
   for (const MotorBay& b : part.bays)
     steps.push_back({mesh::BooleanOp::kUnion, b.housing.mesh(), "housing of " + b.joint_name});
+  if (l.kind == "torso") {
+    // A housing inside the open tray, above its floor (hips well inside a large torso), would
+    // float: a pillar carries it from the floor.
+    auto aabb = [](const OrientedBox& bx, Vec3& lo, Vec3& hi) {
+      lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+      hi = -lo;
+      for (int c = 0; c < 8; ++c) {
+        const Vec3 local(((c & 1) ? 0.5 : -0.5) * bx.size_m.x(), ((c & 2) ? 0.5 : -0.5) * bx.size_m.y(),
+                         ((c & 4) ? 0.5 : -0.5) * bx.size_m.z());
+        const Vec3 w = bx.frame.p_WF + bx.frame.R_WF * local;
+        lo = lo.cwiseMin(w);
+        hi = hi.cwiseMax(w);
+      }
+    };
+    Vec3 tlo, thi;
+    aabb(part.beam, tlo, thi);
+    const double t = o.torso_wall_m, floor_top = tlo.z() + t;
+    for (const MotorBay& b : part.bays) {
+      Vec3 hlo, hhi;
+      aabb(b.housing, hlo, hhi);
+      const Vec3 plo(std::max(hlo.x(), tlo.x() + t) + 0.001, std::max(hlo.y(), tlo.y() + t) + 0.001,
+                     tlo.z() + 0.5 * t);
+      const Vec3 phi(std::min(hhi.x(), thi.x() - t) - 0.001, std::min(hhi.y(), thi.y() - t) - 0.001,
+                     hlo.z() + 0.001);
+      // Only a housing clear of the walls and above the floor floats.
+      const bool clear_of_walls = hlo.x() > tlo.x() + t && hhi.x() < thi.x() - t &&
+                                  hlo.y() > tlo.y() + t && hhi.y() < thi.y() - t;
+      if (!clear_of_walls || hlo.z() <= floor_top || !(phi.x() > plo.x() && phi.y() > plo.y()))
+        continue;
+      OrientedBox pillar;
+      pillar.frame.p_WF = 0.5 * (plo + phi);
+      pillar.frame.R_WF = Mat3::Identity();
+      pillar.size_m = phi - plo;
+      steps.push_back({mesh::BooleanOp::kUnion, pillar.mesh(), "pillar of " + b.joint_name});
+    }
+  }
   const double d = pilotDiameterM(o.screw);
   for (size_t k = 0; k < part.bays.size(); ++k) {
     const MotorBay& b = part.bays[k];
