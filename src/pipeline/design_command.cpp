@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <nlohmann/json.hpp>
 
 #include "core/build_config.h"
@@ -14,15 +13,7 @@
 #include "core/log.h"
 #include "core/timer.h"
 #include "design/design_robot.h"
-#include "design/fabrication/skin_fabrication_writer.h"
-#include "design/parts/fabrication_parts.h"
-#include "design/skin_cross_section.h"
 #include "io/atomic_file.h"
-#include "io/mesh_io.h"
-#include "io/msh_writer.h"
-#include "io/urdf_writer.h"
-#include "io/vtk_writer.h"
-#include "mesh/mesh_check.h"
 #include "pipeline/commands.h"
 #include "pipeline/design_report.h"
 #include "pipeline/robot_summary.h"
@@ -54,54 +45,11 @@ int designCommand(const DesignArgs& args) {
   for (const auto& w : d.warnings) log::warn(w);
 
   StageTimes times = d.times;
-  json files = json::array();
-  auto file = [&](const std::string& rel, const std::string& what) {
-    files.push_back({{"path", rel}, {"what", what}});
-  };
+  json files;
   {
     ScopedStage st(times, "write_files");
     io::writeFileAtomic(out / "robot.toml", io::readFile(robot.file));
-    const auto model = design::toMultibodyModel(d.robot);
-    io::writeFileAtomic(out / "robot" / (robot.name + ".urdf"), io::toUrdf(model, robot.name));
-    file("robot/" + robot.name + ".urdf", "skeleton with the parts' masses and inertias (URDF)");
-    io::writeMesh(out / "robot" / "body.stl", robot.body_mesh);
-    file("robot/body.stl", "body surface after intake, metres, robot frame");
-    io::writeMesh(out / "robot" / "skin_outer.stl", d.outer_surface);
-    file("robot/skin_outer.stl", "skin outer surface with folding regions");
-    VecXi glue_link = VecXi::Constant(d.shell.tets.numVertices(), -1);
-    for (const auto& g : d.glue.vertices) glue_link[g.skin_vertex] = g.link;
-    io::writeFileAtomic(out / "robot" / "skin.vtk",
-                        io::tetMeshToVtk(d.shell.tets, {{"region", d.shell.tet_region}},
-                                         {{"glue_link", glue_link.cast<double>()},
-                                          {"link", d.skinning.cast<double>()}},
-                                         robot.name + " skin"));
-    file("robot/skin.vtk",
-         "tetrahedral skin (ParaView): region per tet, glue link and skinning per vertex");
-    io::writeMsh(out / "robot" / "skin.msh", d.shell.tets, d.shell.tet_region);
-    file("robot/skin.msh", "tetrahedral skin (Gmsh MSH), regions as physical groups");
-    const auto paths = design::writeFabricationParts(
-        out / "parts",
-        [&] {
-          std::vector<design::LinkPart> v;
-          for (const auto& l : d.links) v.push_back(l.part);
-          return v;
-        }(),
-        [&] {
-          std::vector<design::BracingUnit> v;
-          for (const auto& l : d.links)
-            if (l.bracing) v.push_back(*l.bracing);
-          return v;
-        }());
-    file("parts/", std::to_string(paths.size()) +
-                       " STL files: printed links (motor bays, pilot holes) and bracing units");
-    design::writeBomCsv(out / "parts" / "bom.csv", d.bom);
-    file("parts/bom.csv", "bill of materials");
-    if (!d.pieces.empty()) {
-      design::fabrication::writeSkinFabrication(out / "skin", d.pieces, d.molds);
-      file("skin/", std::to_string(d.pieces.size()) + " skin pieces and " +
-                        std::to_string(3 * d.molds.size()) +
-                        " mold parts (two halves and a core per piece) as STL");
-    }
+    files = writeDesignFiles(d, out);
   }
 
   json summary = designSummary(d);

@@ -7,6 +7,13 @@
 #include <memory>
 
 #include "core/log.h"
+#include "design/fabrication/skin_fabrication_writer.h"
+#include "design/parts/fabrication_parts.h"
+#include "io/atomic_file.h"
+#include "io/mesh_io.h"
+#include "io/msh_writer.h"
+#include "io/urdf_writer.h"
+#include "io/vtk_writer.h"
 #include "design/skin_cross_section.h"
 #include "mesh/mesh_check.h"
 #include "pipeline/robot_summary.h"
@@ -164,8 +171,60 @@ json designSummary(const design::DesignedRobot& d) {
   return j;
 }
 
-void writeDesignReport(const design::DesignedRobot& d, const json& summary, const fs::path& out_dir,
-                       const fs::path& pdf, const StageTimes& times) {
+json writeDesignFiles(const design::DesignedRobot& d, const fs::path& out) {
+  const design::RobotSpec& robot = d.robot;
+  json files = json::array();
+  auto file = [&](const std::string& rel, const std::string& what) {
+    files.push_back({{"path", rel}, {"what", what}});
+  };
+  {
+    const auto model = design::toMultibodyModel(d.robot);
+    io::writeFileAtomic(out / "robot" / (robot.name + ".urdf"), io::toUrdf(model, robot.name));
+    file("robot/" + robot.name + ".urdf", "skeleton with the parts' masses and inertias (URDF)");
+    io::writeMesh(out / "robot" / "body.stl", robot.body_mesh);
+    file("robot/body.stl", "body surface after intake, metres, robot frame");
+    io::writeMesh(out / "robot" / "skin_outer.stl", d.outer_surface);
+    file("robot/skin_outer.stl", "skin outer surface with folding regions");
+    VecXi glue_link = VecXi::Constant(d.shell.tets.numVertices(), -1);
+    for (const auto& g : d.glue.vertices) glue_link[g.skin_vertex] = g.link;
+    io::writeFileAtomic(out / "robot" / "skin.vtk",
+                        io::tetMeshToVtk(d.shell.tets, {{"region", d.shell.tet_region}},
+                                         {{"glue_link", glue_link.cast<double>()},
+                                          {"link", d.skinning.cast<double>()}},
+                                         robot.name + " skin"));
+    file("robot/skin.vtk",
+         "tetrahedral skin (ParaView): region per tet, glue link and skinning per vertex");
+    io::writeMsh(out / "robot" / "skin.msh", d.shell.tets, d.shell.tet_region);
+    file("robot/skin.msh", "tetrahedral skin (Gmsh MSH), regions as physical groups");
+    const auto paths = design::writeFabricationParts(
+        out / "parts",
+        [&] {
+          std::vector<design::LinkPart> v;
+          for (const auto& l : d.links) v.push_back(l.part);
+          return v;
+        }(),
+        [&] {
+          std::vector<design::BracingUnit> v;
+          for (const auto& l : d.links)
+            if (l.bracing) v.push_back(*l.bracing);
+          return v;
+        }());
+    file("parts/", std::to_string(paths.size()) +
+                       " STL files: printed links (motor bays, pilot holes) and bracing units");
+    design::writeBomCsv(out / "parts" / "bom.csv", d.bom);
+    file("parts/bom.csv", "bill of materials");
+    if (!d.pieces.empty()) {
+      design::fabrication::writeSkinFabrication(out / "skin", d.pieces, d.molds);
+      file("skin/", std::to_string(d.pieces.size()) + " skin pieces and " +
+                        std::to_string(3 * d.molds.size()) +
+                        " mold parts (two halves and a core per piece) as STL");
+    }
+  }
+  return files;
+}
+
+DesignReportSection renderDesignSection(const design::DesignedRobot& d, const json& summary,
+                                        const fs::path& out_dir) {
   const design::RobotSpec& r = d.robot;
   report::render::RenderOptions ro;
   ro.width = 1280;
@@ -359,14 +418,51 @@ void writeDesignReport(const design::DesignedRobot& d, const json& summary, cons
   dd["pieces"] = pieces;
   dd["piece_count"] = static_cast<int>(d.pieces.size());
   dd["files"] = summary["files"];
+  dd["has_files"] = summary.contains("files") && !summary["files"].empty();
+  if (!dd.contains("skeletal_line"))
+    dd["fit_image"] = render(report::partsScene(d, skin), "skeleton_in_skin");
 
+  DesignReportSection out;
+  out.data = dd;
+  out.tet_quality = tetQualityPlot(d.shell.quality);
+  return out;
+}
+
+report::LinePlot tetQualityPlot(const design::SkinShellQuality& q) {
+  report::LinePlot hist;
+  hist.title = "Tetrahedron quality";
+  hist.x_label = "dihedral angle (°)";
+  hist.y_label = "share of angles (%)";
+  report::Series s;
+  const double total = std::max(1, totalDihedrals(q));
+  for (size_t k = 0; k < q.dihedral_histogram.size(); ++k) {
+    const double y = 100.0 * q.dihedral_histogram[k] / total;
+    s.x.push_back(10.0 * k);
+    s.y.push_back(y);
+    s.x.push_back(10.0 * (k + 1));
+    s.y.push_back(y);
+  }
+  s.name = "skin tetrahedra";
+  hist.series.push_back(s);
+  hist.x_min = 0;
+  hist.x_max = 180;
+  hist.y_min = 0;
+  hist.y_max = std::max(1.0, 1.1 * *std::max_element(s.y.begin(), s.y.end()));
+  hist.legend = false;
+  return hist;
+}
+
+void writeDesignReport(const design::DesignedRobot& d, const json& summary, const fs::path& out_dir,
+                       const fs::path& pdf, const StageTimes& times) {
+  const design::RobotSpec& r = d.robot;
+  const DesignReportSection sec = renderDesignSection(d, summary, out_dir);
+  const json& dd = sec.data;
   // The report: the design report template with the design section.
   json data = summary;
   data["date"] = reportDate();
   data["design"] = dd;
-  data["cover_image"] = dd.contains("skeletal_line")
-                            ? dd["skeletal_line"]["fit_image"]
-                            : json(render(report::partsScene(d, skin), "skeleton_in_skin"));
+  data["cover_image"] = dd.contains("skeletal_line") ? dd["skeletal_line"]["fit_image"]
+                                                     : dd["fit_image"];
   data["run_dir"] = fs::absolute(out_dir).lexically_normal().string();
   data["joint_table"] = jointTable(r);
   data["link_table"] = linkTable(r);
@@ -392,31 +488,10 @@ void writeDesignReport(const design::DesignedRobot& d, const json& summary, cons
                       "support polygons) are not part of a design run"}});
   data["missing_stages"] = missing;
 
-  report::LinePlot hist;
-  hist.title = "Tetrahedron quality";
-  hist.x_label = "dihedral angle (°)";
-  hist.y_label = "share of angles (%)";
-  report::Series s;
-  const double total = std::max(1, totalDihedrals(q));
-  for (size_t k = 0; k < q.dihedral_histogram.size(); ++k) {
-    const double y = 100.0 * q.dihedral_histogram[k] / total;
-    s.x.push_back(10.0 * k);
-    s.y.push_back(y);
-    s.x.push_back(10.0 * (k + 1));
-    s.y.push_back(y);
-  }
-  s.name = "skin tetrahedra";
-  hist.series.push_back(s);
-  hist.x_min = 0;
-  hist.x_max = 180;
-  hist.y_min = 0;
-  hist.y_max = std::max(1.0, 1.1 * *std::max_element(s.y.begin(), s.y.end()));
-  hist.legend = false;
-
   const fs::path tpl = design::dataDir() / "report_templates" / "design_report.mustache";
   report::PdfOptions po;
   po.title = r.title + " — design report";
-  report::writeReportPdf(tpl, data, {{"tet_quality", hist}}, out_dir, pdf, po);
+  report::writeReportPdf(tpl, data, {{"tet_quality", sec.tet_quality}}, out_dir, pdf, po);
 }
 
 }  // namespace skinbot::pipeline

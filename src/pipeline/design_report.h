@@ -6,6 +6,7 @@
 
 #include "core/timer.h"
 #include "design/design_robot.h"
+#include "report/plot/line_plot.h"
 
 namespace skinbot::pipeline {
 
@@ -15,6 +16,24 @@ namespace skinbot::pipeline {
 /// skin_pieces, folding_regions, links (mass, COM, inertia), bom, warnings; plus the
 /// robot summary (robotSummary) of the designed robot.
 nlohmann::json designSummary(const design::DesignedRobot& d);
+
+/// The design section of a report (the template's {{#design}} data) with its figures
+/// rendered into out_dir/renders, and the tet-quality plot it names ("tet_quality").
+struct DesignReportSection {
+  nlohmann::json data;
+  report::LinePlot tet_quality;
+};
+DesignReportSection renderDesignSection(const design::DesignedRobot& d,
+                                        const nlohmann::json& summary,
+                                        const std::filesystem::path& out_dir);
+
+/// Histogram of the skin's dihedral angles (share per 10 degrees).
+report::LinePlot tetQualityPlot(const design::SkinShellQuality& q);
+
+/// Writes the design's files into `out`: robot/ (URDF with the parts' masses, body and skin
+/// STL, skin VTK and MSH), parts/ (link and bracing STLs, bom.csv), skin/ (pieces and molds).
+/// Returns the file list ({path, what}) for summary.json.
+nlohmann::json writeDesignFiles(const design::DesignedRobot& d, const std::filesystem::path& out);
 
 /// Renders the design figures into out_dir/renders (skeletal line, parts in the skin, glue
 /// vertices, sole patches, skin cross-sections) and writes the design report PDF from

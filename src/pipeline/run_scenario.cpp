@@ -3,6 +3,8 @@
 // Order: validate everything (scenario, robot, body mesh) before the run directory is
 // touched, so bad input writes nothing; then stages write their files atomically, and
 // summary.json is written last (also when a later stage fails, with the failure named).
+#include <optional>
+#include <map>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -15,7 +17,9 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/timer.h"
+#include "design/design_robot.h"
 #include "design/robot_spec.h"
+#include "pipeline/design_report.h"
 #include "io/atomic_file.h"
 #include "io/mesh_io.h"
 #include "io/urdf_writer.h"
@@ -115,6 +119,40 @@ int runCommand(const RunArgs& args) {
     stages_run.push_back("robot");
   }
 
+  // ---- design: parts, molds, clearance and BOM, as `skinbot design` (before the run's own
+  // renderer exists: its figures use a renderer of their own) ----
+  std::optional<pipeline::DesignReportSection> design_section;
+  if (sc.design.enabled) {
+    design::DesignOptions dopt;
+    if (sc.design.skin_vertices > 0) dopt.skin_vertices = sc.design.skin_vertices;
+    dopt.fabrication = sc.design.fabrication;
+    design::DesignedRobot d;
+    {
+      ScopedStage st(times, "design");
+      d = design::designRobot(robot, dopt);
+    }
+    for (const auto& w : d.warnings) log::warn("design: " + w);
+    ScopedStage st(times, "design_files");
+    json ds = designSummary(d);
+    ds["files"] = writeDesignFiles(d, out);
+    if (sc.output.report) design_section = renderDesignSection(d, ds, out);
+    json dt = json::object();
+    for (const auto& [k, v] : d.times.all()) dt[k] = std::round(v * 1000.0) / 1000.0;
+    ds["timings_s"] = dt;
+    // The design's figures, under "design" (the run's own skin figures stay at the top).
+    json keep = json::object();
+    for (const char* k :
+         {"joints", "skin_vertices", "skin_tets", "glue_vertices", "glue_vertices_per_link",
+          "weight_kg", "skin_mass_kg", "skeleton_mass_kg", "payload_kg", "mass_breakdown_kg",
+          "min_clearance_m", "min_clearance_at", "required_clearance_m", "clearance_ok",
+          "min_dihedral_deg", "inverted_tets", "sole_patches", "skin_pieces", "mold_parts",
+          "links_without_skin", "trimmed_parts", "warnings", "files", "timings_s", "bom"})
+      if (ds.contains(k)) keep[k] = ds[k];
+    summary["design"] = keep;
+    outputs["design_files"] = ds["files"];
+    stages_run.push_back("design");
+  }
+
   // ---- skin: the tetrahedral shell, glue vertices and sole patches ----
   if (robot.body.shape) {
     ScopedStage st(times, "skin");
@@ -137,9 +175,11 @@ int runCommand(const RunArgs& args) {
     summary["dihedral_histogram_10deg"] = hist;
     VecXi glue_link = VecXi::Constant(sr.shell.tets.numVertices(), -1);
     for (const auto& g : sr.glue.vertices) glue_link[g.skin_vertex] = g.link;
-    io::writeFileAtomic(out / "robot" / "skin.vtk",
-                        io::tetMeshToVtk(sr.shell.tets, {{"region", sr.shell.tet_region}}, {},
-                                         robot.name + " skin"));
+    // The design stage wrote the same skin with its glue links and skinning: keep that one.
+    if (!sc.design.enabled)
+      io::writeFileAtomic(out / "robot" / "skin.vtk",
+                          io::tetMeshToVtk(sr.shell.tets, {{"region", sr.shell.tet_region}}, {},
+                                           robot.name + " skin"));
     outputs["skin_vtk"] = "robot/skin.vtk";
     stages_run.push_back("skin");
   }
@@ -194,14 +234,12 @@ int runCommand(const RunArgs& args) {
   }
 
   // Stages that do not exist yet are listed, not faked.
-  stages_missing.push_back(
-      {{"stage", "design"},
-       {"sentence",
-        "skeletal line, template embedding, folding regions, clearance check, printable "
-        "parts, molds and the bill of materials run as `skinbot design " +
-            robot.name +
-            "` and are not yet part of `skinbot run` (the skin shell, glue "
-            "vertices and sole patches above are built)"}});
+  if (!sc.design.enabled)
+    stages_missing.push_back(
+        {{"stage", "design"},
+         {"sentence", "parts, molds and the bill of materials: turned off in the scenario "
+                      "([design] enabled = false); `skinbot design " +
+                          robot.name + "` runs them"}});
   stages_missing.push_back(
       {{"stage", "physics"},
        {"sentence", "coupled skeleton + neo-Hookean skin simulation with frictional contact"}});
@@ -245,7 +283,12 @@ int runCommand(const RunArgs& args) {
     const fs::path tpl = design::dataDir() / "report_templates" / "design_report.mustache";
     report::PdfOptions po;
     po.title = robot.title + " — design report";
-    report::writeReportPdf(tpl, data, {}, out, out / "report.pdf", po);
+    std::map<std::string, report::LinePlot> plots;
+    if (design_section) {
+      data["design"] = design_section->data;
+      plots["tet_quality"] = design_section->tet_quality;
+    }
+    report::writeReportPdf(tpl, data, plots, out, out / "report.pdf", po);
     outputs["report"] = "report.pdf";
     stages_run.push_back("report");
   }

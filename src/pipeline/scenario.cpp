@@ -49,6 +49,14 @@ Scenario loadScenario(const std::filesystem::path& file) {
   s.output.msaa_samples = o.integer("msaa_samples", 0, 16, s.output.msaa_samples);
   o.finish();
 
+  const io::ConfigSection de = root.section("design", true);
+  s.design.enabled = de.boolean("enabled", s.design.enabled);
+  s.design.skin_vertices = de.integer("skin_vertices", 0, 200000, 0);
+  if (s.design.skin_vertices > 0 && s.design.skin_vertices < 200)
+    de.fail("skin_vertices", "0 (the robot's resolution) or at least 200");
+  s.design.fabrication = de.boolean("fabrication", s.design.fabrication);
+  de.finish();
+
   const io::ConfigSection sim = root.section("simulation", true);
   SimulationWish& w = s.simulation;
   w.duration_s = sim.number("duration_s", 1e-3, 600.0, w.duration_s);

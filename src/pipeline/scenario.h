@@ -55,6 +55,13 @@ struct SimulationWish {
   VecX initial_velocity;  ///< optional nv generalized velocity at t = 0
 };
 
+/// The design stage of `skinbot run` (as `skinbot design`): parts, molds, clearance, BOM.
+struct DesignWish {
+  bool enabled = true;
+  int skin_vertices = 0;    ///< 0: the design default; else [200, 200000]
+  bool fabrication = true;  ///< skin pieces and molds
+};
+
 struct Scenario {
   std::filesystem::path file;
   std::string name, description;
@@ -62,6 +69,7 @@ struct Scenario {
   MotionWish motion;
   OutputWish output;
   SimulationWish simulation;
+  DesignWish design;
 };
 
 /// Loads and validates a scenario; errors name the file, line and key. The robot

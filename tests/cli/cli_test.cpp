@@ -1,6 +1,8 @@
 // End-to-end tests of the skinbot command: exit codes, run directory, bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -30,13 +32,16 @@ fs::path freshDir(const std::string& name) { return skinbot::test::freshCliDir(n
 
 void write(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
 
-/// A small beetle scenario (low resolution, 2 s video) so the test stays quick.
-std::string smallScenario(const std::string& robot, const std::string& extra_output = "") {
+/// A small beetle scenario (low resolution, 2 s video) so the test stays quick; the design
+/// stage is off unless `design` says otherwise (its own end-to-end tests are in
+/// design_cli_test).
+std::string smallScenario(const std::string& robot, const std::string& extra_output = "",
+                          const std::string& design = "enabled = false\n") {
   return "[scenario]\nname = \"small\"\nrobot = \"" + robot +
          "\"\n[motion]\ngait = \"walk\"\nspeed_m_s = 0.05\n[output]\nwidth_px = 320\nheight_px = "
          "180\n"
          "video_s = 2.0\nfps = 15\n" +
-         extra_output;
+         extra_output + "[design]\n" + design;
 }
 
 }  // namespace
@@ -52,10 +57,14 @@ TEST(Cli, HelpAndUnknownCommand) {
 
 TEST(Cli, RunWritesACompleteRunDirectory) {
   const fs::path d = freshDir("run");
-  write(d / "s.toml", smallScenario("beetle"));
+  write(d / "s.toml", smallScenario("beetle", "", "skin_vertices = 3000\n"));
   const fs::path out = d / "out";
   const Result r = run("run " + (d / "s.toml").string() + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
+  // The design stage ran: parts, molds and the BOM, with the clearance kept.
+  for (const char* f : {"parts/bom.csv", "parts/torso.stl", "skin/skin_torso_front.stl",
+                        "skin/mold_torso_front_half_a.stl", "robot/skin.msh"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
   for (const char* f : {"summary.json", "report.pdf", "renders/front.png", "renders/side.png",
                         "renders/top.png", "renders/perspective.png", "video/turntable.mp4",
                         "robot/beetle.urdf", "robot/body.stl", "log.txt", "scenario.toml"})
@@ -74,6 +83,12 @@ TEST(Cli, RunWritesACompleteRunDirectory) {
   EXPECT_NEAR(s["glue_vertices"].get<double>(), 140, 0.2 * 140);
   EXPECT_EQ(s["inverted_tets"], 0);
   EXPECT_TRUE(s["per_frame_optimization_s"].is_null()) << "no motion stage yet: must not be faked";
+  ASSERT_TRUE(s.contains("design"));
+  EXPECT_TRUE(s["design"]["clearance_ok"].get<bool>());
+  EXPECT_GT(s["design"]["glue_vertices"].get<int>(), 0);
+  EXPECT_EQ(s["design"]["skin_pieces"].get<int>(), 6);
+  EXPECT_NE(std::find(s["stages_run"].begin(), s["stages_run"].end(), "design"),
+            s["stages_run"].end());
   EXPECT_TRUE(fs::exists(out / "robot/skin.vtk"));
   EXPECT_FALSE(s["gl_renderer"].get<std::string>().empty());
   EXPECT_GT(s["body_surface_vertices"].get<int>(), 1000);
@@ -127,7 +142,7 @@ TEST(Cli, WrongTypedKeyExitsTwoNamesTheKeyAndWritesNothing) {
 
 TEST(Cli, UnknownKeyAndMissingMeshExitTwoAndWriteNothing) {
   const fs::path d = freshDir("missing");
-  write(d / "typo.toml", smallScenario("beetle") + "widht_px = 3\n");
+  write(d / "typo.toml", smallScenario("beetle", "widht_px = 3\n"));
   Result r = run("run " + (d / "typo.toml").string() + " --out " + (d / "out").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("output.widht_px"), std::string::npos) << r.output;
