@@ -78,17 +78,12 @@ TEST(FabricationMoldsHeavy, MonsterAndLizardPiecesAndMoldsAreClosed) {
       std::printf("%s %-12s %5zu tets, %zu seams\n", name, p.name.c_str(), p.tets.size(),
                   p.seam_loops.size());
       const fab::SkinMold m = fab::buildSkinMold(p);
-      // Known weakness: the mold halves of the monster's and lizard's torso halves keep
-      // 10-15 zero-area slivers (area <= 1e-14 m^2, from rounding exact intersection
-      // points) after the tiny-edge collapse; the parts are closed, manifold and outward,
-      // and the slivers are counted here rather than hidden.
+      // The mold parts are cleaned at STL (float) precision, with a parting-plane retry:
+      // closed, manifold, outward and without zero-area slivers.
       for (const TriMesh* part : {&m.half_a, &m.half_b, &m.core}) {
         const mesh::MeshReport r = mesh::checkMesh(*part);
-        EXPECT_TRUE(r.closed() && r.manifold() && r.oriented() && r.signed_volume_m3 > 0)
-            << p.name << ": " << (r.problems().empty() ? "" : r.problems()[0]);
-        if (r.degenerate_faces)
-          std::printf("  %s %s: %d zero-area faces in a mold part\n", name, p.name.c_str(),
-                      r.degenerate_faces);
+        EXPECT_TRUE(r.watertight()) << p.name << ": "
+                                    << (r.problems().empty() ? "" : r.problems()[0]);
       }
     }
     EXPECT_EQ(tets, static_cast<size_t>(shell.tets.numTets()));

@@ -438,7 +438,12 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
       }
   }
   const double cos_tilt = std::cos(opt.max_channel_tilt_deg * std::numbers::pi / 180.0);
-  const double depth = 0.5 * piece.min_thickness_m;
+  // Channels start this far inside the outer solid so they cut through the skin surface
+  // (a channel starting on it touches a local maximum in one point: a non-manifold vertex of
+  // the mold half). Half the thinnest column, but at least 0.5 mm: a piece with a
+  // thin-clamped column (thickness ~0) would otherwise start its channels on the surface;
+  // deeper is harmless, the outer solid includes the hollow.
+  const double depth = std::max(0.5 * piece.min_thickness_m, 5e-4);
   const double top = hi.z() + opt.handle_out_m;
   // O's vertex indices equal S's for referenced outer vertices: O was built from S's rows,
   // keeping only referenced ones in order, so map S -> O by position order.
