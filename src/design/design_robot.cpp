@@ -14,6 +14,7 @@
 #include "mesh/mesh_distance.h"
 #include "mesh/remesh.h"
 #include "mesh/remesh_implicit.h"
+#include "mesh/remove_slivers.h"
 #include "mesh/surface_dilation.h"
 #include "mesh/surface_smoothing.h"
 
@@ -132,6 +133,16 @@ void applyPartMasses(DesignedRobot& d) {
 /// being trimmed (a thin tail tip) does not stop the erosion near it.
 TriMesh erodedHollow(const SkinShell& shell, double depth_m, double min_depth_m, const Vec3& lo,
                      const Vec3& hi) {
+  // A column tilted against the inner surface (fanned at a fold's grooves) moves the surface
+  // by only depth x cos(tilt) along its normal: lengthen the move by 1 / cos (at most 3x).
+  const TriMesh inner = skinInnerSolid(shell);
+  MatX3 normal = MatX3::Zero(inner.numVertices(), 3);
+  for (int f = 0; f < inner.numFaces(); ++f) {
+    const Vec3 a = inner.V.row(inner.F(f, 0)), b = inner.V.row(inner.F(f, 1)),
+               c = inner.V.row(inner.F(f, 2));
+    const Vec3 n = (b - a).cross(c - a);
+    for (int k = 0; k < 3; ++k) normal.row(inner.F(f, k)) += n.transpose();
+  }
   for (const double dd : {depth_m, 0.5 * (depth_m + min_depth_m), min_depth_m}) {
     SkinShell deeper = shell;
     for (int k = 0; k < deeper.surface_vertices; ++k) {
@@ -139,7 +150,11 @@ TriMesh erodedHollow(const SkinShell& shell, double depth_m, double min_depth_m,
       const Vec3 p = deeper.tets.V.row(vi).transpose();
       if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) continue;
       const Vec3 dir = (deeper.tets.V.row(vi) - deeper.tets.V.row(k)).transpose();
-      if (dir.norm() > 0) deeper.tets.V.row(vi) += dd * dir.normalized().transpose();
+      if (!(dir.norm() > 0)) continue;
+      const Vec3 u = dir.normalized();
+      const double nn = normal.row(k).norm();
+      const double cosine = nn > 0 ? std::abs(u.dot(normal.row(k).transpose()) / nn) : 1.0;
+      deeper.tets.V.row(vi) += (dd / std::max(cosine, 1.0 / 3.0)) * u.transpose();
     }
     TriMesh eroded = skinInnerSolid(deeper);
     if (!mesh::selfIntersects(eroded)) return eroded;
@@ -181,6 +196,7 @@ void fitPartsToHollow(DesignedRobot& d, const TriMesh& hollow, double clearance_
                              "' lies entirely outside the skin's hollow; not trimmed");
         continue;
       }
+      mesh::cleanRoundedBoolean(trimmed);  // needles from rounding the exact intersection
       const double v0 = part.volume_m3;
       part.mesh_W = std::move(trimmed);
       part.mesh_L = part.mesh_W;

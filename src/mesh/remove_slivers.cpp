@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "mesh/mesh_check.h"
+
 namespace skinbot::mesh {
 namespace {
 
@@ -98,6 +100,23 @@ TriMesh removeSlivers(const TriMesh& m, double tol, SliverReport* report) {
       r.F(static_cast<Eigen::Index>(f), k) = id[static_cast<size_t>(faces[f][k])];
   if (report) *report = rep;
   return r;
+}
+
+int cleanRoundedBoolean(TriMesh& m) {
+  m.V = m.V.cast<float>().cast<double>();
+  MeshReport now = checkMesh(m);
+  const double size = std::max((now.bbox_max - now.bbox_min).norm(), 1e-3);
+  for (double tol = 1e-6 * size; tol <= 1e-4 * size * 1.001; tol *= 10) {
+    if (now.degenerate_faces == 0 || !now.closed() || !now.manifold()) break;
+    TriMesh cleaned = removeSlivers(m, tol);
+    cleaned.V = cleaned.V.cast<float>().cast<double>();
+    const MeshReport after = checkMesh(cleaned);
+    if (after.closed() && after.manifold() && after.degenerate_faces < now.degenerate_faces) {
+      m = std::move(cleaned);
+      now = after;
+    }
+  }
+  return now.degenerate_faces;
 }
 
 }  // namespace skinbot::mesh

@@ -20,4 +20,10 @@ struct SliverReport {
 /// bounding box diagonal); a closed manifold mesh with isolated slivers stays closed manifold.
 TriMesh removeSlivers(const TriMesh& mesh, double tol_m, SliverReport* report = nullptr);
 
+/// Clean-up of a rounded exact boolean result that will be written as STL: vertices are
+/// snapped to 32-bit floats (what the file keeps), then removeSlivers runs at 1e-6, 1e-5 and
+/// 1e-4 of the bounding-box diagonal while zero-area faces remain, keeping a pass only if the
+/// mesh stays closed and manifold and has fewer of them. Returns the zero-area faces left.
+int cleanRoundedBoolean(TriMesh& mesh);
+
 }  // namespace skinbot::mesh

@@ -573,24 +573,8 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
         "mold half B");
     mold.core = meshBoolean(core_solid, handle_mesh, BooleanOp::kUnion, "mold core");
     // Rounding the exact results can leave needle faces of zero area (seen on the monster's and
-    // lizard's torso halves): collapse edges below 1 µm per metre of part size, then ten and
-    // a hundred times that while slivers remain, keeping a result only if it stays closed
-    // and manifold. The parts are written as STL (32-bit floats): clean the mesh as it will be
-    // written, so rounding cannot turn a thin face into a zero-area one afterwards.
-    for (TriMesh* m : {&mold.half_a, &mold.half_b, &mold.core}) {
-      m->V = m->V.cast<float>().cast<double>();
-      const mesh::MeshReport rep = mesh::checkMesh(*m);
-      const double size = std::max((rep.bbox_max - rep.bbox_min).norm(), 1e-3);
-      for (double tol = 1e-6 * size; tol <= 1e-4 * size * 1.001; tol *= 10) {
-        const mesh::MeshReport now = mesh::checkMesh(*m);
-        if (now.degenerate_faces == 0 || !now.closed() || !now.manifold()) break;
-        TriMesh cleaned = mesh::removeSlivers(*m, tol);
-        cleaned.V = cleaned.V.cast<float>().cast<double>();
-        const mesh::MeshReport after = mesh::checkMesh(cleaned);
-        if (after.closed() && after.manifold() && after.degenerate_faces < now.degenerate_faces)
-          *m = std::move(cleaned);
-      }
-    }
+    // lizard's torso halves): clean them as the STL will hold them.
+    for (TriMesh* m : {&mold.half_a, &mold.half_b, &mold.core}) mesh::cleanRoundedBoolean(*m);
 
     bool clean = true;
     for (const TriMesh* m : {&mold.half_a, &mold.half_b, &mold.core})

@@ -120,10 +120,9 @@ BracingUnit buildBracingUnit(const RobotSpec& robot, int link, const LinkPart& p
   if (u.mesh_W.numFaces() > 0) {
     mesh::MeshReport rep = mesh::checkMesh(u.mesh_W);
     if (!rep.watertight() && rep.degenerate_faces > 0 && rep.closed() && rep.manifold()) {
-      // A needle left by rounding the exact result: collapse edges below 1 µm per metre of
-      // part size (far below print resolution) and check again.
-      const double diag = (rep.bbox_max - rep.bbox_min).norm();
-      u.mesh_W = mesh::removeSlivers(u.mesh_W, 1e-6 * std::max(diag, 1e-3));
+      // A needle left by rounding the exact result: collapse it (far below print resolution)
+      // and check again.
+      mesh::cleanRoundedBoolean(u.mesh_W);
       rep = mesh::checkMesh(u.mesh_W);
     }
     if (!rep.watertight()) {

@@ -1,5 +1,5 @@
-// End-to-end design of the cow robot from the third-party mesh (../shared/data): the done
-// criteria of the design stage on input nobody here shaped. Heavy: a full-resolution design.
+// End-to-end designs at full resolution (heavy): the cow robot from the third-party mesh
+// (../shared/data), input nobody here shaped, and the beetle with folding knees.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -99,6 +99,31 @@ TEST(DesignCowCli, CowDesignKeepsClearanceGluesSkinnedLinksAndWritesClosedParts)
         EXPECT_EQ(solidPieces(skinbot::io::readMesh(e.path())), 1) << e.path();
     }
   EXPECT_GE(stls, 17 + 6 + 18);  // links, pieces, 3 mold parts each (+ bracing units)
+}
+
+TEST(DesignHeavyCli, FoldedBeetleCutsEveryToothAndKeepsClearance) {
+  const fs::path d = skinbot::test::freshCliDir("design_beetle_folded");
+  const auto r = skinbot::test::runSkinbot("design beetle_folded --no-report --out " +
+                                           (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto s = nlohmann::json::parse(readText(d / "out" / "summary.json"));
+  EXPECT_EQ(s["inverted_tets"].get<int>(), 0);
+  EXPECT_TRUE(s["clearance_ok"].get<bool>()) << s["min_clearance_m"] << " at "
+                                             << s["min_clearance_at"];
+  ASSERT_EQ(s["folding_regions"].size(), 4u);
+  for (const auto& f : s["folding_regions"]) {
+    EXPECT_GT(f["grooves_cut"].get<int>(), 0) << f["joint"];
+    EXPECT_EQ(f["grooves_cut"], f["grooves_planned"]) << f["joint"];
+    EXPECT_GT(f["area_added_m2"].get<double>(), 0.0) << f["joint"];
+  }
+  for (const auto& [link, count] : s["glue_vertices_per_link"].items())
+    EXPECT_GT(count.get<int>(), 0) << link;
+  for (const auto& dir : {d / "out" / "parts", d / "out" / "skin"})
+    for (const auto& e : fs::directory_iterator(dir)) {
+      if (e.path().extension() != ".stl") continue;
+      const auto c = skinbot::test::runSkinbot("check-mesh " + e.path().string());
+      EXPECT_EQ(c.code, 0) << e.path() << "\n" << c.output;
+    }
 }
 
 }  // namespace
