@@ -2,7 +2,6 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <memory>
 
@@ -125,17 +124,17 @@ void applyPartMasses(DesignedRobot& d) {
   d.weight_kg = skeleton + d.skin_mass_kg + d.payload_kg;
 }
 
-/// The hollow eroded by about `depth_m`: the shell's inner surface moved further along each
+/// The hollow eroded by about `depth_m` (`inner` = skinInnerSolid(shell), the hollow before
+/// erosion): the shell's inner surface moved further along each
 /// prism column (outer -> inner vertex), the directions the shell builder smoothed and
 /// fanned so that columns do not cross. Where that self-intersects (columns converging in
 /// thin parts) smaller depths down to `min_depth_m` are tried; empty if none works.
 /// Only inner vertices inside [lo, hi] (m, world) move, so that a crossing far from the part
 /// being trimmed (a thin tail tip) does not stop the erosion near it.
-TriMesh erodedHollow(const SkinShell& shell, double depth_m, double min_depth_m, const Vec3& lo,
-                     const Vec3& hi) {
+TriMesh erodedHollow(const SkinShell& shell, const TriMesh& inner, double depth_m,
+                     double min_depth_m, const Vec3& lo, const Vec3& hi) {
   // A column tilted against the inner surface (fanned at a fold's grooves) moves the surface
   // by only depth x cos(tilt) along its normal: lengthen the move by 1 / cos (at most 3x).
-  const TriMesh inner = skinInnerSolid(shell);
   MatX3 normal = MatX3::Zero(inner.numVertices(), 3);
   for (int f = 0; f < inner.numFaces(); ++f) {
     const Vec3 a = inner.V.row(inner.F(f, 0)), b = inner.V.row(inner.F(f, 1)),
@@ -184,7 +183,7 @@ void fitPartsToHollow(DesignedRobot& d, const TriMesh& hollow, double clearance_
       // The hollow eroded around this part only (its box grown by 2 cm).
       const Vec3 lo = part.mesh_W.V.colwise().minCoeff().transpose() - Vec3::Constant(0.02);
       const Vec3 hi = part.mesh_W.V.colwise().maxCoeff().transpose() + Vec3::Constant(0.02);
-      const TriMesh eroded = erodedHollow(d.shell, depth, clearance_m + 0.00025, lo, hi);
+      const TriMesh eroded = erodedHollow(d.shell, hollow, depth, clearance_m + 0.00025, lo, hi);
       if (eroded.numFaces() == 0) {
         d.warnings.push_back("the skin's hollow could not be eroded by " + fmt(1e3 * depth, 1) +
                              " mm around '" + part.link_name + "'; the part is not trimmed");
@@ -344,34 +343,13 @@ DesignedRobot designRobot(const RobotSpec& robot, const DesignOptions& opt) {
   }
 
   if (opt.fabrication) {
-    // A leg-torso cut through a fold of the skin (a cow's flank over a moved knee) can leave
-    // a seam loop whose cap cannot be built: move the cuts towards the feet and try again.
-    const std::array<double, 4> margins = {0.008, 0.02, 0.035, 0.05};
-    for (size_t attempt = 0; attempt < margins.size(); ++attempt) {
-      fabrication::SkinPieceOptions po;
-      po.hip_cut_margin_m = margins[attempt];
-      {
-        ScopedStage st(d.times, "pieces");
-        d.pieces = fabrication::splitSkinPieces(d.shell, robot, po);
-      }
-      ScopedStage st(d.times, "molds");
-      d.molds.clear();
-      try {
-        for (const auto& p : d.pieces) d.molds.push_back(fabrication::buildSkinMold(p));
-        if (attempt > 0)
-          d.warnings.push_back("the leg-torso cuts of the skin pieces were moved " +
-                               fmt(1e3 * po.hip_cut_margin_m, 0) +
-                               " mm beyond where the limbs merge into the body (closer cuts gave "
-                               "a seam whose mold cap could not be built)");
-        break;
-      } catch (const Error& e) {
-        if (attempt + 1 == margins.size()) throw;
-        log::info("design: molds with leg cuts " + fmt(1e3 * po.hip_cut_margin_m, 0) +
-                  " mm beyond the merge failed (" + e.what() + "); moving the cuts");
-      }
+    {
+      ScopedStage st(d.times, "pieces");
+      d.pieces = fabrication::splitSkinPieces(d.shell, robot);
     }
+    ScopedStage st(d.times, "molds");
+    for (const auto& p : d.pieces) d.molds.push_back(fabrication::buildSkinMold(p));
   }
-  for (const auto& w : d.warnings) log::warn("design: " + w);
   return d;
 }
 

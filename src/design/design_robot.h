@@ -85,7 +85,7 @@ struct DesignedRobot {
   std::vector<fabrication::SkinPiece> pieces;
   std::vector<fabrication::SkinMold> molds;
   StageTimes times;
-  std::vector<std::string> warnings;  ///< things a maker should look at (also logged)
+  std::vector<std::string> warnings;  ///< things a maker should look at (the commands log them)
 };
 
 /// Runs the design stages on `robot` (loadRobot's result: body_mesh watertight, in metres,

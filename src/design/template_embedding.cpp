@@ -2,13 +2,13 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <optional>
 #include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include "core/error.h"
 #include "mesh/surface_distance.h"
@@ -229,40 +229,23 @@ EmbeddedSkeleton embedTemplate(const SkeletonTemplate& tpl, const TriMesh& body,
         }
         return std::nullopt;
       };
-      // The last link runs straight from its joint to the foot tip: where the body's leg
-      // bends (a cow's hock) a joint moved up for its servo must still see the tip along a
-      // line inside the leg.
-      auto footSeen = [&](double s) {
-        const Vec3 a = along(P, s), b = P.back();
-        for (int i = 1; i < 20; ++i)
-          if (dist.depth(a + (i / 20.0) * (b - a)) < margin) return false;
-        return true;
-      };
-      auto ok = [&](size_t k, double s) { return fits(s) && (k + 1 < nl || footSeen(s)); };
       const std::vector<double> nominal = at;
       for (size_t k = 1; k < nl; ++k) {
-        if (ok(k, at[k])) continue;
-        // Prefer a point where the foot tip stays in view; else one where the servo fits
-        // (the foot link is shortened below).
-        bool placed = false;
-        for (int pass = 0; pass < 2 && !placed; ++pass) {
-          auto good = [&](size_t kk, double x) { return pass == 0 ? ok(kk, x) : fits(x); };
-          if (auto s = farthest(at[k - 1] + gap(k), at[k], [&](double x) { return good(k, x); })) {
+        if (fits(at[k])) continue;
+        if (auto s = farthest(at[k - 1] + gap(k), at[k], fits)) {
+          at[k] = *s;
+          continue;
+        }
+        if (k >= 2) {
+          // Move joint k - 1 up as well: both must fit, gap(k) apart.
+          const double lo = at[k - 2] + gap(k - 1) + gap(k);
+          if (auto s = farthest(lo, at[k], [&](double x) { return fits(x) && fits(x - gap(k)); })) {
             at[k] = *s;
-            placed = true;
-          } else if (k >= 2) {
-            // Move joint k - 1 up as well: both must fit, gap(k) apart.
-            const double lo = at[k - 2] + gap(k - 1) + gap(k);
-            if (auto s2 = farthest(lo, at[k], [&](double x) {
-                  return good(k, x) && good(k - 1, x - gap(k));
-                })) {
-              at[k] = *s2;
-              at[k - 1] = std::min(at[k - 1], *s2 - gap(k));
-              placed = true;
-            }
+            at[k - 1] = std::min(at[k - 1], *s - gap(k));
+            continue;
           }
         }
-        if (!placed) at[k] = at[k - 1] + gap(k);
+        at[k] = at[k - 1] + gap(k);
       }
       for (size_t k = 1; k < nl; ++k)
         if (at[k] != nominal[k])
@@ -279,6 +262,10 @@ EmbeddedSkeleton embedTemplate(const SkeletonTemplate& tpl, const TriMesh& body,
   };
   auto embedLeg = [&](int left, const char* which) {
     const std::vector<Vec3> JL = joints(left), JR = joints(left + 1);
+    // Depth of a left-leg point (torso frame) and of its mirror image: the smaller.
+    auto depthBoth = [&](const Vec3& p) {
+      return std::min(dist.depth(c + p), dist.depth(c + mirror(p)));
+    };
     // Right legs mirror the left ones: each joint is the point between the left leg's and the
     // mirrored right leg's that lies deepest inside both (their mean for a symmetric body).
     std::vector<Vec3> J(JL.size());
@@ -286,7 +273,7 @@ EmbeddedSkeleton embedTemplate(const SkeletonTemplate& tpl, const TriMesh& body,
       double best = -std::numeric_limits<double>::infinity();
       for (double w : {0.5, 0.375, 0.625, 0.25, 0.75, 0.0, 1.0}) {
         const Vec3 p = (1 - w) * JL[k] + w * JR[k];
-        const double d = std::min(dist.depth(c + p), dist.depth(c + mirror(p)));
+        const double d = depthBoth(p);
         if (d > best + 1e-4) best = d, J[k] = p;
       }
     }
@@ -307,8 +294,7 @@ EmbeddedSkeleton embedTemplate(const SkeletonTemplate& tpl, const TriMesh& body,
         // Up to 90 % of the way: the tip itself sits in the sole, foot_thickness_m deep.
         for (int i = 1; i <= 18; ++i) {
           const Vec3 p = a + (lambda * i / 20.0) * full;
-          const double need = margin + 0.5 * kMinShortenedWidth;
-          if (dist.depth(c + p) < need || dist.depth(c + mirror(p)) < need) return false;
+          if (depthBoth(p) < margin + 0.5 * kMinShortenedWidth) return false;
         }
         return true;
       };

@@ -51,13 +51,7 @@ double ImplicitShape::eval(const Vec3& p) const {
 }
 
 Vec3 ImplicitShape::gradient(const Vec3& p, double h) const {
-  Vec3 g;
-  for (int i = 0; i < 3; ++i) {
-    Vec3 e = Vec3::Zero();
-    e[i] = h;
-    g[i] = (eval(p + e) - eval(p - e)) / (2 * h);
-  }
-  return g;
+  return centralGradient([this](const Vec3& x) { return eval(x); }, p, h);
 }
 
 void ImplicitShape::bounds(Vec3& lo, Vec3& hi) const {

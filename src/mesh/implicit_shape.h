@@ -29,6 +29,18 @@ struct Primitive {
 
 /// Smooth union of primitives: f(p) = smin_k(f_1(p), ..., f_n(p)) with the quadratic
 /// polynomial smooth minimum of blend radius k (m, >= 0; 0 = sharp union).
+/// Central-difference gradient of a scalar field f (callable Vec3 -> double) at p, step h (m).
+template <class Field>
+Vec3 centralGradient(const Field& f, const Vec3& p, double h) {
+  Vec3 g;
+  for (int i = 0; i < 3; ++i) {
+    Vec3 e = Vec3::Zero();
+    e[i] = h;
+    g[i] = (f(p + e) - f(p - e)) / (2 * h);
+  }
+  return g;
+}
+
 struct ImplicitShape {
   std::vector<Primitive> primitives;
   double blend_radius_m = 0.01;

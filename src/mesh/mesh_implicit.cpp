@@ -153,16 +153,6 @@ void smoothOnLevelSet(TriMesh& mesh, const std::function<double(const Vec3&)>& f
     const Vec3 a = V.row(mesh.F(t, 0)), b = V.row(mesh.F(t, 1)), c = V.row(mesh.F(t, 2));
     return Vec3((b - a).cross(c - a));
   };
-  const double gh = 0.05 * h;  // central-difference step of the field's gradient
-  auto gradient = [&](const Vec3& p) {
-    Vec3 g;
-    for (int a = 0; a < 3; ++a) {
-      Vec3 e = Vec3::Zero();
-      e[a] = gh;
-      g[a] = (field(p + e) - field(p - e)) / (2 * gh);
-    }
-    return g;
-  };
   // Gauss-Seidel order: each vertex sees its neighbours' latest positions, and a move
   // is reverted if any incident face would flip or collapse.
   for (int round = 0; round < rounds; ++round) {
@@ -184,7 +174,7 @@ void smoothOnLevelSet(TriMesh& mesh, const std::function<double(const Vec3&)>& f
       const Vec3 d = centroid - p;
       p += d - d.dot(normal) * normal;
       for (int it = 0; it < 2; ++it) {
-        const Vec3 g = gradient(p);
+        const Vec3 g = centralGradient(field, p, 0.05 * h);
         const double g2 = g.squaredNorm();
         if (g2 < 1e-12) break;
         p -= field(p) * g / g2;

@@ -61,8 +61,7 @@ int designCommand(const DesignArgs& args) {
     writeDesignReport(d, summary, out, out / "report.pdf", times);
     summary["outputs"]["report"] = "report.pdf";
   }
-  json timings = json::object();
-  for (const auto& [k, v] : times.all()) timings[k] = std::round(v * 1000.0) / 1000.0;
+  json timings = stageTimesJson(times);
   timings["total"] = std::round((nowSeconds() - t_start) * 1000.0) / 1000.0;
   summary["timings_s"] = timings;
   io::writeFileAtomic(out / "summary.json", summary.dump(2) + "\n");

@@ -21,6 +21,12 @@ std::string axisName(const Vec3& a) {
 }
 }  // namespace
 
+nlohmann::json stageTimesJson(const StageTimes& times) {
+  nlohmann::json t = nlohmann::json::object();
+  for (const auto& [k, v] : times.all()) t[k] = std::round(v * 1000.0) / 1000.0;
+  return t;
+}
+
 std::string reportDate() {
   std::time_t t = std::time(nullptr);
   if (const char* e = std::getenv("SOURCE_DATE_EPOCH"); e && *e)

@@ -136,9 +136,7 @@ int runCommand(const RunArgs& args) {
     json ds = designSummary(d);
     ds["files"] = writeDesignFiles(d, out);
     if (sc.output.report) design_section = renderDesignSection(d, ds, out);
-    json dt = json::object();
-    for (const auto& [k, v] : d.times.all()) dt[k] = std::round(v * 1000.0) / 1000.0;
-    ds["timings_s"] = dt;
+    ds["timings_s"] = stageTimesJson(d.times);
     // The design's figures, under "design" (the run's own skin figures stay at the top).
     json keep = json::object();
     for (const char* k :
@@ -173,13 +171,15 @@ int runCommand(const RunArgs& args) {
     json hist = json::array();
     for (int c : q.dihedral_histogram) hist.push_back(c);
     summary["dihedral_histogram_10deg"] = hist;
-    VecXi glue_link = VecXi::Constant(sr.shell.tets.numVertices(), -1);
-    for (const auto& g : sr.glue.vertices) glue_link[g.skin_vertex] = g.link;
-    // The design stage wrote the same skin with its glue links and skinning: keep that one.
-    if (!sc.design.enabled)
+    // The design stage wrote the skin with its glue links and skinning: keep that one.
+    if (!sc.design.enabled) {
+      VecXi glue_link = VecXi::Constant(sr.shell.tets.numVertices(), -1);
+      for (const auto& g : sr.glue.vertices) glue_link[g.skin_vertex] = g.link;
       io::writeFileAtomic(out / "robot" / "skin.vtk",
-                          io::tetMeshToVtk(sr.shell.tets, {{"region", sr.shell.tet_region}}, {},
+                          io::tetMeshToVtk(sr.shell.tets, {{"region", sr.shell.tet_region}},
+                                           {{"glue_link", glue_link.cast<double>()}},
                                            robot.name + " skin"));
+    }
     outputs["skin_vtk"] = "robot/skin.vtk";
     stages_run.push_back("skin");
   }
@@ -296,8 +296,7 @@ int runCommand(const RunArgs& args) {
   summary["stages_run"] = stages_run;
   summary["stages_not_yet_available"] = stages_missing;
   summary["outputs"] = outputs;
-  json timings = json::object();
-  for (const auto& [k, v] : times.all()) timings[k] = std::round(v * 1000.0) / 1000.0;
+  json timings = stageTimesJson(times);
   timings["total"] = std::round((nowSeconds() - t_start) * 1000.0) / 1000.0;
   summary["timings_s"] = timings;
   io::writeFileAtomic(out / "summary.json", summary.dump(2) + "\n");

@@ -21,6 +21,7 @@
 #include "physics/multibody/center_of_mass.h"
 #include "physics/multibody/forward_kinematics.h"
 #include "pipeline/commands.h"
+#include "pipeline/robot_summary.h"
 #include "pipeline/scenario.h"
 #include "pipeline/skin_collisions.h"
 #include "pipeline/skinned_robot.h"
@@ -555,8 +556,7 @@ int simulateCommand(const SimulateArgs& args) {
     report::writeReportPdf(design::dataDir() / "report_templates" / "simulation_report.mustache",
                            data_json, plots, out, out / "report.pdf", po);
   }
-  json timings = json::object();
-  for (const auto& [k, v] : times.all()) timings[k] = std::round(v * 1000.0) / 1000.0;
+  json timings = stageTimesJson(times);
   summary["timings_s"] = timings;
   io::writeFileAtomic(out / "summary.json", summary.dump(2) + "\n");
   log::setFileSink("");

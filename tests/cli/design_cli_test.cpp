@@ -22,13 +22,6 @@ using Result = skinbot::test::CliResult;
 Result run(const std::string& args) { return skinbot::test::runSkinbot(args); }
 fs::path freshDir(const std::string& name) { return skinbot::test::freshCliDir("design_" + name); }
 
-std::string readText(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 struct Obj {
   std::vector<std::array<double, 3>> v;
   std::vector<std::array<int, 3>> f;  // 0-based
@@ -79,7 +72,7 @@ void addGridCube(Obj& o, double x0, double s, int n, int skip_face = -1) {
 
 /// A robot file: the beetle's, with its body mesh replaced by `mesh` (no implicit shape).
 fs::path robotWithMesh(const fs::path& dir, const std::string& mesh_text) {
-  std::string robot = readText(fs::path(SKINBOT_SOURCE_DIR) / "robots/beetle/robot.toml");
+  std::string robot = skinbot::test::readText(fs::path(SKINBOT_SOURCE_DIR) / "robots/beetle/robot.toml");
   robot.replace(robot.find("shape = \"shape.toml\"\n"), 21, "");
   std::ofstream(dir / "robot.toml") << robot;
   std::ofstream(dir / "body.obj") << mesh_text;
@@ -142,7 +135,7 @@ TEST(DesignCli, BeetleDesignKeepsClearanceGluesEveryLinkAndWritesClosedParts) {
   const fs::path d = freshDir("beetle");
   const Result r = run("design beetle --skin-vertices 3000 --out " + (d / "out").string());
   ASSERT_EQ(r.code, 0) << r.output;
-  const auto s = nlohmann::json::parse(readText(d / "out" / "summary.json"));
+  const auto s = nlohmann::json::parse(skinbot::test::readText(d / "out" / "summary.json"));
   // The figures the issue names, plainly.
   for (const char* k : {"joints", "skin_vertices", "glue_vertices", "weight_kg", "skin_mass_kg",
                         "min_clearance_m", "min_dihedral_deg", "inverted_tets"})

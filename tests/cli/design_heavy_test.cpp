@@ -21,13 +21,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string readText(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 /// Surface components enclosing positive volume: separate solids (a closed void inside a
 /// part is a component of negative volume).
 int solidPieces(const skinbot::TriMesh& m) {
@@ -59,7 +52,7 @@ TEST(DesignCowCli, CowDesignKeepsClearanceGluesSkinnedLinksAndWritesClosedParts)
   const auto r = skinbot::test::runSkinbot("design " + robot.string() + " --no-report --out " +
                                            (d / "out").string());
   ASSERT_EQ(r.code, 0) << r.output;
-  const auto s = nlohmann::json::parse(readText(d / "out" / "summary.json"));
+  const auto s = nlohmann::json::parse(skinbot::test::readText(d / "out" / "summary.json"));
   EXPECT_EQ(s["joints"].get<int>(), 16);
   EXPECT_EQ(s["inverted_tets"].get<int>(), 0);
   EXPECT_GT(s["skin_vertices"].get<int>(), 10000);
@@ -106,7 +99,7 @@ TEST(DesignHeavyCli, FoldedBeetleCutsEveryToothAndKeepsClearance) {
   const auto r = skinbot::test::runSkinbot("design beetle_folded --no-report --out " +
                                            (d / "out").string());
   ASSERT_EQ(r.code, 0) << r.output;
-  const auto s = nlohmann::json::parse(readText(d / "out" / "summary.json"));
+  const auto s = nlohmann::json::parse(skinbot::test::readText(d / "out" / "summary.json"));
   EXPECT_EQ(s["inverted_tets"].get<int>(), 0);
   EXPECT_TRUE(s["clearance_ok"].get<bool>()) << s["min_clearance_m"] << " at "
                                              << s["min_clearance_at"];

@@ -2,24 +2,16 @@
 // stable, and a bad value is refused naming the key.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
+#include <string>
 
 #include "cli/cli_util.h"
 
 namespace fs = std::filesystem;
 
 namespace {
-
-int runCmd(const std::string& args, std::string* out) {
-  const auto r = skinbot::test::runSkinbot(args);
-  *out += r.output;
-  return r.code;
-}
 
 std::string scenario(const std::string& collisions) {
   return "[scenario]\nname = \"col\"\nrobot = \"beetle\"\n[motion]\ngait = \"stand\"\n"
@@ -28,17 +20,19 @@ std::string scenario(const std::string& collisions) {
          collisions + "\"\n";
 }
 
+/// Simulates the small standing beetle with `collisions` in a fresh directory.
+skinbot::test::CliResult simulate(const std::string& collisions, const fs::path& d) {
+  std::ofstream(d / "s.toml") << scenario(collisions);
+  return skinbot::test::runSkinbot("simulate " + (d / "s.toml").string() + " --out " +
+                                   (d / "out").string());
+}
+
 }  // namespace
 
 TEST(SimulateCollisions, BracingCapsulesRunStably) {
-  const fs::path d = fs::temp_directory_path() / "skinbot_cli_sim_collisions";
-  fs::remove_all(d);
-  fs::create_directories(d);
-  std::ofstream(d / "s.toml") << scenario("bracing");
-  std::string out;
-  ASSERT_EQ(runCmd("simulate " + (d / "s.toml").string() + " --out " + (d / "out").string(), &out),
-            0)
-      << out;
+  const fs::path d = skinbot::test::freshCliDir("sim_collisions");
+  const auto r = simulate("bracing", d);
+  ASSERT_EQ(r.code, 0) << r.output;
   std::ifstream in(d / "out" / "summary.json");
   const auto s = nlohmann::json::parse(in);
   EXPECT_EQ(s["collisions"], "bracing");
@@ -49,13 +43,9 @@ TEST(SimulateCollisions, BracingCapsulesRunStably) {
 }
 
 TEST(SimulateCollisions, UnknownModeIsRefusedNamingTheKey) {
-  const fs::path d = fs::temp_directory_path() / "skinbot_cli_sim_collisions_bad";
-  fs::remove_all(d);
-  fs::create_directories(d);
-  std::ofstream(d / "s.toml") << scenario("everything");
-  std::string out;
-  EXPECT_EQ(runCmd("simulate " + (d / "s.toml").string() + " --out " + (d / "out").string(), &out),
-            2);
-  EXPECT_NE(out.find("simulation.collisions"), std::string::npos) << out;
+  const fs::path d = skinbot::test::freshCliDir("sim_collisions_bad");
+  const auto r = simulate("everything", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("simulation.collisions"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d / "out"));
 }

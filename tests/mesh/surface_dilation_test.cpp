@@ -32,7 +32,8 @@ TEST(DilateSurface, CubeGrowsByTheSteinerFormula) {
   for (int i = 0; i < d.numVertices(); ++i)
     EXPECT_NEAR(dist.distance(d.V.row(i).transpose()), r, 0.05 * r) << i;
   EXPECT_GT(rep.grid_nodes, 0);
-  EXPECT_LE(rep.distance_queries, rep.grid_nodes);
+  // The coarse-grid bound spared some exact queries (cells far from the cube).
+  EXPECT_LT(rep.distance_queries, rep.grid_nodes);
 }
 
 TEST(DilateSurface, ThinSheetGetsTwiceTheDistanceAndNoKnifeEdge) {

@@ -153,7 +153,57 @@ int rayUpCrossings(const TriMesh& m, const Vec3& p, int skip) {
 /// Returns false if the projected loop is not a simple polygon.
 bool earClip(const TriMesh& S, const std::vector<int>& loop,
              const std::set<std::pair<int, int>>& edges, std::vector<std::array<int, 3>>& out,
-             Vec3& normal);
+             Vec3& normal) {
+  std::vector<int> poly(loop.rbegin(), loop.rend());
+  const size_t n = poly.size();
+  Vec3 area = Vec3::Zero();
+  for (size_t k = 0; k < n; ++k)
+    area += 0.5 * Vec3(S.V.row(poly[k])).cross(Vec3(S.V.row(poly[(k + 1) % n])));
+  if (area.norm() <= 0) return false;
+  normal = area.normalized();
+  const Vec3 u = normal.unitOrthogonal(), w = normal.cross(u);
+  std::vector<Vec2> p(n);
+  for (size_t k = 0; k < n; ++k) {
+    const Vec3 x = S.V.row(poly[k]).transpose();
+    p[k] = Vec2(x.dot(u), x.dot(w));
+  }
+  auto cross = [](const Vec2& a, const Vec2& b, const Vec2& c) {
+    return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+  };
+  std::vector<size_t> idx(n);
+  for (size_t k = 0; k < n; ++k) idx[k] = k;
+  while (idx.size() > 3) {
+    const size_t m = idx.size();
+    // The ear with the largest smallest angle proxy: convex, empty, best-shaped first.
+    size_t best = m;
+    double best_q = -1;
+    for (size_t k = 0; k < m; ++k) {
+      const size_t i0 = idx[(k + m - 1) % m], i1 = idx[k], i2 = idx[(k + 1) % m];
+      const double c = cross(p[i0], p[i1], p[i2]);
+      if (c <= 0) continue;
+      if (m > 3 && edges.count({std::min(poly[i0], poly[i2]), std::max(poly[i0], poly[i2])}))
+        continue;
+      bool empty = true;
+      for (size_t j = 0; j < m && empty; ++j) {
+        const size_t q = idx[j];
+        if (q == i0 || q == i1 || q == i2) continue;
+        empty = !(cross(p[i0], p[i1], p[q]) >= 0 && cross(p[i1], p[i2], p[q]) >= 0 &&
+                  cross(p[i2], p[i0], p[q]) >= 0);
+      }
+      if (!empty) continue;
+      const double e = std::max({(p[i1] - p[i0]).squaredNorm(), (p[i2] - p[i1]).squaredNorm(),
+                                 (p[i0] - p[i2]).squaredNorm()});
+      const double q = c / e;
+      if (q > best_q) best_q = q, best = k;
+    }
+    if (best == m) return false;
+    out.push_back({poly[idx[(best + m - 1) % m]], poly[idx[best]], poly[idx[(best + 1) % m]]});
+    idx.erase(idx.begin() + static_cast<std::ptrdiff_t>(best));
+  }
+  if (cross(p[idx[0]], p[idx[1]], p[idx[2]]) <= 0) return false;
+  out.push_back({poly[idx[0]], poly[idx[1]], poly[idx[2]]});
+  return true;
+}
 
 /// Cap of an inner seam loop: ear clipping in the loop's mean plane, or (a loop that is not
 /// simple in that plane, e.g. across a fold of the skin) CGAL's minimal-area hole patch. A
@@ -215,60 +265,6 @@ bool capTriangles(const TriMesh& S, const std::vector<int>& loop,
         again = true;
       }
   }
-  return true;
-}
-
-bool earClip(const TriMesh& S, const std::vector<int>& loop,
-             const std::set<std::pair<int, int>>& edges, std::vector<std::array<int, 3>>& out,
-             Vec3& normal) {
-  std::vector<int> poly(loop.rbegin(), loop.rend());
-  const size_t n = poly.size();
-  Vec3 area = Vec3::Zero();
-  for (size_t k = 0; k < n; ++k)
-    area += 0.5 * Vec3(S.V.row(poly[k])).cross(Vec3(S.V.row(poly[(k + 1) % n])));
-  if (area.norm() <= 0) return false;
-  normal = area.normalized();
-  const Vec3 u = normal.unitOrthogonal(), w = normal.cross(u);
-  std::vector<Vec2> p(n);
-  for (size_t k = 0; k < n; ++k) {
-    const Vec3 x = S.V.row(poly[k]).transpose();
-    p[k] = Vec2(x.dot(u), x.dot(w));
-  }
-  auto cross = [](const Vec2& a, const Vec2& b, const Vec2& c) {
-    return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
-  };
-  std::vector<size_t> idx(n);
-  for (size_t k = 0; k < n; ++k) idx[k] = k;
-  while (idx.size() > 3) {
-    const size_t m = idx.size();
-    // The ear with the largest smallest angle proxy: convex, empty, best-shaped first.
-    size_t best = m;
-    double best_q = -1;
-    for (size_t k = 0; k < m; ++k) {
-      const size_t i0 = idx[(k + m - 1) % m], i1 = idx[k], i2 = idx[(k + 1) % m];
-      const double c = cross(p[i0], p[i1], p[i2]);
-      if (c <= 0) continue;
-      if (m > 3 && edges.count({std::min(poly[i0], poly[i2]), std::max(poly[i0], poly[i2])}))
-        continue;
-      bool empty = true;
-      for (size_t j = 0; j < m && empty; ++j) {
-        const size_t q = idx[j];
-        if (q == i0 || q == i1 || q == i2) continue;
-        empty = !(cross(p[i0], p[i1], p[q]) >= 0 && cross(p[i1], p[i2], p[q]) >= 0 &&
-                  cross(p[i2], p[i0], p[q]) >= 0);
-      }
-      if (!empty) continue;
-      const double e = std::max({(p[i1] - p[i0]).squaredNorm(), (p[i2] - p[i1]).squaredNorm(),
-                                 (p[i0] - p[i2]).squaredNorm()});
-      const double q = c / e;
-      if (q > best_q) best_q = q, best = k;
-    }
-    if (best == m) return false;
-    out.push_back({poly[idx[(best + m - 1) % m]], poly[idx[best]], poly[idx[(best + 1) % m]]});
-    idx.erase(idx.begin() + static_cast<std::ptrdiff_t>(best));
-  }
-  if (cross(p[idx[0]], p[idx[1]], p[idx[2]]) <= 0) return false;
-  out.push_back({poly[idx[0]], poly[idx[1]], poly[idx[2]]});
   return true;
 }
 
@@ -353,7 +349,8 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
     if (!capped)
       throwNumerical("buildSkinMold: piece '" + piece.name + "': inner seam loop " +
                      std::to_string(l) + " (" + std::to_string(loop.size()) +
-                     " vertices) does not project to a simple polygon; its cap cannot be built");
+                     " vertices) cannot be capped: it is not simple in its plane and CGAL's hole "
+                     "patch repeats a surface edge that cannot be split");
     Vec3 area = Vec3::Zero();
     for (const auto& t : cap) {
       const Vec3 a = outer.V[static_cast<size_t>(t[0])], b = outer.V[static_cast<size_t>(t[1])],

@@ -2,7 +2,6 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <limits>
 #include <cmath>
 #include <string>
 
@@ -150,15 +149,9 @@ LinkPart buildLinkPart(const RobotSpec& robot, int link, const LinkPartOptions& 
     // A housing inside the open tray, above its floor (hips well inside a large torso), would
     // float: a pillar carries it from the floor.
     auto aabb = [](const OrientedBox& bx, Vec3& lo, Vec3& hi) {
-      lo = Vec3::Constant(std::numeric_limits<double>::infinity());
-      hi = -lo;
-      for (int c = 0; c < 8; ++c) {
-        const Vec3 local(((c & 1) ? 0.5 : -0.5) * bx.size_m.x(), ((c & 2) ? 0.5 : -0.5) * bx.size_m.y(),
-                         ((c & 4) ? 0.5 : -0.5) * bx.size_m.z());
-        const Vec3 w = bx.frame.p_WF + bx.frame.R_WF * local;
-        lo = lo.cwiseMin(w);
-        hi = hi.cwiseMax(w);
-      }
+      const TriMesh m = bx.mesh();
+      lo = m.V.colwise().minCoeff().transpose();
+      hi = m.V.colwise().maxCoeff().transpose();
     };
     Vec3 tlo, thi;
     aabb(part.beam, tlo, thi);
