@@ -271,7 +271,14 @@ DesignedRobot designRobot(const RobotSpec& robot, const DesignOptions& opt) {
                            "' lies inside the skin's hollow, away from the skin: it carries no "
                            "skin (no glue vertices, no bracing unit)");
     d.skinning = nearestLinkPerVertex(d.shell.tets.V, robot);
-    d.soles = findSolePatches(d.outer_surface, robot);
+    // A skin too coarse for 5 patches per foot still simulates (every foot-zone vertex is a
+    // contact candidate); the stages that need the patches (the motion stage's contact
+    // groups) say so when they find none.
+    try {
+      d.soles = findSolePatches(d.outer_surface, robot);
+    } catch (const Error& e) {
+      d.warnings.push_back(std::string("no sole patches at this skin resolution: ") + e.what());
+    }
   }
 
   TriMesh hollow;

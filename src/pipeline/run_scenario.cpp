@@ -28,11 +28,10 @@
 #include "pipeline/commands.h"
 #include "pipeline/robot_summary.h"
 #include "pipeline/scenario.h"
-#include "pipeline/skinned_robot.h"
 #include "report/image.h"
 #include "report/pdf/pdf_writer.h"
 #include "report/render/renderer.h"
-#include "report/robot_scene.h"
+#include "report/design_scenes.h"
 #include "report/video/video_writer.h"
 
 namespace skinbot::pipeline {
@@ -47,7 +46,9 @@ struct View {
   report::render::CameraPreset preset;
 };
 constexpr View kViews[] = {
-    {"perspective", "Three-quarter view: translucent skin over the skeleton (servos in orange).",
+    {"perspective",
+     "Three-quarter view: the printed parts, servos and bracing units inside the translucent "
+     "skin.",
      report::render::CameraPreset::kPerspective},
     {"front", "Front view (orthographic).", report::render::CameraPreset::kFront},
     {"side", "Side view from the robot's right (orthographic).",
@@ -108,85 +109,68 @@ int runCommand(const RunArgs& args) {
 
   io::writeFileAtomic(out / "scenario.toml", io::readFile(sc.file));
 
-  // ---- robot files: URDF of the skeleton, body surface ----
+  // ---- design: the run's one skin and the parts' masses (the route every later stage
+  // takes: design::designRobot, then design::toCoupledModel). With [design] enabled = false
+  // the design still makes the skin and the masses, but writes no parts, molds or section.
+  design::DesignOptions dopt;
+  if (sc.design.skin_vertices > 0) dopt.skin_vertices = sc.design.skin_vertices;
+  dopt.fabrication = sc.design.enabled && sc.design.fabrication;
+  dopt.skeletal_line = sc.design.enabled;
+  design::DesignedRobot d;
   {
-    ScopedStage st(times, "robot_files");
-    const auto model = design::toMultibodyModel(robot);
-    io::writeFileAtomic(out / "robot" / (robot.name + ".urdf"), io::toUrdf(model, robot.name));
-    io::writeMesh(out / "robot" / "body.stl", robot.body_mesh);
-    outputs["urdf"] = "robot/" + robot.name + ".urdf";
-    outputs["body_stl"] = "robot/body.stl";
-    stages_run.push_back("robot");
+    ScopedStage st(times, "design");
+    d = design::designRobot(robot, dopt);
   }
-
-  // ---- design: parts, molds, clearance and BOM, as `skinbot design` (before the run's own
-  // renderer exists: its figures use a renderer of their own) ----
+  for (const auto& w : d.warnings) log::warn("design: " + w);
   std::optional<pipeline::DesignReportSection> design_section;
-  if (sc.design.enabled) {
-    design::DesignOptions dopt;
-    if (sc.design.skin_vertices > 0) dopt.skin_vertices = sc.design.skin_vertices;
-    dopt.fabrication = sc.design.fabrication;
-    design::DesignedRobot d;
-    {
-      ScopedStage st(times, "design");
-      d = design::designRobot(robot, dopt);
-    }
-    for (const auto& w : d.warnings) log::warn("design: " + w);
+  {
     ScopedStage st(times, "design_files");
     json ds = designSummary(d);
-    ds["files"] = writeDesignFiles(d, out);
-    if (sc.output.report) design_section = renderDesignSection(d, ds, out);
-    ds["timings_s"] = stageTimesJson(d.times);
-    // The design's figures, under "design" (the run's own skin figures stay at the top).
-    json keep = json::object();
+    // The one skin and the one mass budget of the run, at the top.
     for (const char* k :
-         {"joints", "skin_vertices", "skin_tets", "glue_vertices", "glue_vertices_per_link",
-          "weight_kg", "skin_mass_kg", "skeleton_mass_kg", "payload_kg", "mass_breakdown_kg",
-          "min_clearance_m", "min_clearance_at", "required_clearance_m", "clearance_ok",
-          "min_dihedral_deg", "inverted_tets", "sole_patches", "skin_pieces", "mold_parts",
-          "links_without_skin", "trimmed_parts", "warnings", "files", "timings_s", "bom"})
-      if (ds.contains(k)) keep[k] = ds[k];
-    summary["design"] = keep;
-    outputs["design_files"] = ds["files"];
-    stages_run.push_back("design");
-  }
-
-  // ---- skin: the tetrahedral shell, glue vertices and sole patches ----
-  if (robot.body.shape) {
-    ScopedStage st(times, "skin");
-    SkinnedRobotOptions so;
-    so.skin_vertices = robot.skin.tet_mesh_vertices;
-    const SkinnedRobot sr = buildSkinnedRobot(robot, so);
-    const auto& q = sr.shell.quality;
-    summary["skin_vertices"] = sr.shell.tets.numVertices();
-    summary["skin_tets"] = sr.shell.tets.numTets();
-    summary["glue_vertices"] = static_cast<int>(sr.glue.vertices.size());
-    summary["sole_patches"] = static_cast<int>(sr.soles.size());
-    summary["skin_volume_m3"] = q.volume_m3;
-    summary["skin_shell_mass_kg"] = q.volume_m3 * robot.skin.density_kg_m3;
-    summary["min_dihedral_deg"] = q.min_dihedral_deg;
-    summary["max_dihedral_deg"] = q.max_dihedral_deg;
-    summary["inverted_tets"] = q.inverted_final;
-    summary["skin_thickness_range_m"] = {q.min_thickness_m, q.max_thickness_m};
-    json hist = json::array();
-    for (int c : q.dihedral_histogram) hist.push_back(c);
-    summary["dihedral_histogram_10deg"] = hist;
-    // The design stage wrote the skin with its glue links and skinning: keep that one.
-    if (!sc.design.enabled) {
-      VecXi glue_link = VecXi::Constant(sr.shell.tets.numVertices(), -1);
-      for (const auto& g : sr.glue.vertices) glue_link[g.skin_vertex] = g.link;
+         {"skin_vertices", "skin_tets", "glue_vertices", "sole_patches", "skin_volume_m3",
+          "skin_mass_kg", "skin_mass_method", "weight_kg", "mass_breakdown_kg",
+          "min_dihedral_deg", "max_dihedral_deg", "inverted_tets", "skin_thickness_range_m",
+          "dihedral_histogram_10deg"})
+      if (ds.contains(k)) summary[k] = ds[k];
+    if (sc.design.enabled) {
+      ds["files"] = writeDesignFiles(d, out);
+      if (sc.output.report) design_section = renderDesignSection(d, ds, out);
+      ds["timings_s"] = stageTimesJson(d.times);
+      json keep = json::object();
+      for (const char* k :
+           {"joints", "skin_vertices", "skin_tets", "glue_vertices", "glue_vertices_per_link",
+            "weight_kg", "skin_mass_kg", "skeleton_mass_kg", "payload_kg", "mass_breakdown_kg",
+            "min_clearance_m", "min_clearance_at", "required_clearance_m", "clearance_ok",
+            "min_dihedral_deg", "inverted_tets", "sole_patches", "skin_pieces", "mold_parts",
+            "links_without_skin", "trimmed_parts", "warnings", "files", "timings_s", "bom"})
+        if (ds.contains(k)) keep[k] = ds[k];
+      summary["design"] = keep;
+      outputs["design_files"] = ds["files"];
+      stages_run.push_back("design");
+    } else {
+      // Only what the robot needs to be loaded elsewhere: the URDF (the parts' masses),
+      // the body surface and the tetrahedral skin.
+      const auto model = design::toMultibodyModel(d.robot);
+      io::writeFileAtomic(out / "robot" / (robot.name + ".urdf"), io::toUrdf(model, robot.name));
+      io::writeMesh(out / "robot" / "body.stl", robot.body_mesh);
+      VecXi glue_link = VecXi::Constant(d.shell.tets.numVertices(), -1);
+      for (const auto& g : d.glue.vertices) glue_link[g.skin_vertex] = g.link;
       io::writeFileAtomic(out / "robot" / "skin.vtk",
-                          io::tetMeshToVtk(sr.shell.tets, {{"region", sr.shell.tet_region}},
+                          io::tetMeshToVtk(d.shell.tets, {{"region", d.shell.tet_region}},
                                            {{"glue_link", glue_link.cast<double>()}},
                                            robot.name + " skin"));
     }
+    outputs["urdf"] = "robot/" + robot.name + ".urdf";
+    outputs["body_stl"] = "robot/body.stl";
     outputs["skin_vtk"] = "robot/skin.vtk";
+    stages_run.push_back("robot");
     stages_run.push_back("skin");
   }
 
   // ---- renders ----
-  const auto body = std::make_shared<const TriMesh>(robot.body_mesh);
-  const report::render::Scene scene = report::restPoseScene(robot, body);
+  const auto skin_outer = std::make_shared<const TriMesh>(d.outer_surface);
+  const report::render::Scene scene = report::partsScene(d, skin_outer);
   std::unique_ptr<report::render::Renderer> renderer;
   json views = json::array();
   if (sc.output.renders || sc.output.video || sc.output.report) {
@@ -275,10 +259,13 @@ int runCommand(const RunArgs& args) {
     const std::pair<const char*, const char*> parts[] = {
         {"printed_parts", "printed parts (resin)"},
         {"servos", "servos"},
+        {"bracing_units", "bracing units"},
+        {"screws", "screws"},
         {"payload", "payload (controller, battery)"},
-        {"skin_estimate", "skin (estimate)"}};
+        {"skin", "skin (tetrahedral shell)"}};
     for (const auto& [key, label] : parts)
-      mass_rows.push_back({{"part", label}, {"mass_kg", summary["mass_breakdown_kg"][key]}});
+      if (summary["mass_breakdown_kg"].contains(key))
+        mass_rows.push_back({{"part", label}, {"mass_kg", summary["mass_breakdown_kg"][key]}});
     data["mass_table"] = mass_rows;
     const fs::path tpl = design::dataDir() / "report_templates" / "design_report.mustache";
     report::PdfOptions po;

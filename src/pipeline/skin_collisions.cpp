@@ -34,10 +34,10 @@ void addSkinCollisions(SkinnedRobot& sr, const design::RobotSpec& robot, SkinCol
       cap.radius_m = 0.5 * l.width_m;
       c.capsules.push_back(cap);
     }
-    const int n = sr.shell.surface_vertices;
+    const int n = sr.design.shell.surface_vertices;
     std::vector<char> glued(static_cast<size_t>(sr.model.skin.numVertices()), 0);
     for (const auto& g : sr.model.glue) glued[static_cast<size_t>(g.vertex)] = 1;
-    for (int v = sr.shell.layers * n; v < (sr.shell.layers + 1) * n; ++v)
+    for (int v = sr.design.shell.layers * n; v < (sr.design.shell.layers + 1) * n; ++v)
       if (!glued[static_cast<size_t>(v)]) c.capsule_vertices.push_back(v);
     // The printed width can exceed the room under the skin: shrink each capsule so that no
     // free inner vertex starts inside it (a penalty that starts deep does not converge).
@@ -46,7 +46,7 @@ void addSkinCollisions(SkinnedRobot& sr, const design::RobotSpec& robot, SkinCol
       const Vec3 b = mbd.p_WL[cap.link] + mbd.R_WL[cap.link] * cap.p1_L;
       double dmin = 1e9;
       for (int v : c.capsule_vertices) {
-        const Vec3 p = sr.shell.tets.V.row(v).transpose();
+        const Vec3 p = sr.design.shell.tets.V.row(v).transpose();
         const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
         dmin = std::min(dmin, (p - (a + t * (b - a))).norm());
       }
@@ -55,7 +55,7 @@ void addSkinCollisions(SkinnedRobot& sr, const design::RobotSpec& robot, SkinCol
   }
   if (mode == SkinCollisions::kAll || mode == SkinCollisions::kSelf) {
     c.self_collision = true;
-    c.self_faces = sr.outer_faces;
+    c.self_faces = sr.design.shell.outer_faces;
   }
 }
 

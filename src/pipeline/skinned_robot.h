@@ -1,42 +1,43 @@
 #pragma once
-/// A built-in (or user) robot turned into a simulation model: the skin shell meshed at a
-/// chosen resolution, glue vertices from the bracing units, sole contact candidates, and the
+/// A robot turned into a simulation model through the design stage (the one route:
+/// design::designRobot, then design::toCoupledModel): the designed skin shell at the
+/// simulation's resolution, its glue vertices and sole patches, the parts' masses, and the
 /// skeleton as a floating multibody model (DESIGN.md "Coupling", "Contact").
-#include <optional>
 #include <vector>
 
-#include "design/glue_vertices.h"
+#include "design/design_robot.h"
 #include "design/robot_spec.h"
-#include "design/skin_shell.h"
-#include "design/sole_patches.h"
+#include "design/to_coupled_model.h"
 #include "physics/coupling/coupled_model.h"
+#include "physics/coupling/coupled_step.h"
 
 namespace skinbot::pipeline {
 
 struct SkinnedRobotOptions {
-  int skin_vertices = 3000;  ///< total skin vertices (one layer: twice the surface), >= 200
-  double rayleigh_alpha_per_s = 2.0;  ///< skin mass damping (1/s)
-  double friction_mu = 0.8;
-  std::optional<double> youngs_modulus_pa;  ///< overrides the robot's skin E
-  bool gravity = true;
-  bool contact = true;
-  double timestep_s = 0.005;
-  double kp_nm_per_rad = 20.0, kd_nms_per_rad = 0.3;
+  /// Total skin vertices of the simulated shell (one prism layer: twice the outer surface),
+  /// [200, 500000]; 0 = the robot's own resolution (robot.skin.tet_mesh_vertices).
+  int skin_vertices = 3000;
+  design::CoupledModelOptions physics;  ///< damping, friction, E override, gravity, servo gains
 };
 
 struct SkinnedRobot {
-  design::SkinShell shell;
-  design::GlueVertices glue;
-  std::vector<design::SolePatch> soles;
+  design::DesignedRobot design;  ///< the design at the simulation's resolution (no molds)
   physics::coupling::CoupledModel model;
-  VecX q0;                          ///< rest configuration
-  std::vector<int> outer_vertices;  ///< skin vertices on the outer surface (rows 0.. of tets.V)
-  MatX3i outer_faces;               ///< outer surface triangles (skin vertex indices)
-  double build_s = 0;               ///< time to mesh the skin and find glue (s)
+  VecX q0;  ///< rest configuration (7 + joints)
+  /// The sole patches as the condensation's contact groups (5 per foot; empty when the skin is
+  /// too coarse for patches, see design.warnings).
+  std::vector<physics::coupling::ContactGroup> sole_groups;
+  double build_s = 0;  ///< time to design the skin and build the model (s)
 };
 
-/// Builds the simulation model of `robot`. Throws Error naming what failed (e.g. a link that
-/// gets no glue vertices).
+/// Designs `robot` at options.skin_vertices (skeletal line and fabrication off: they do not
+/// change the simulated model) and builds its coupled model. Throws Error naming what failed
+/// (e.g. a link that gets no glue vertices).
 SkinnedRobot buildSkinnedRobot(const design::RobotSpec& robot, const SkinnedRobotOptions& options);
+
+/// The coupled model of a design that exists already (e.g. `skinbot run` when the simulation's
+/// resolution equals the design's).
+SkinnedRobot skinnedRobotFromDesign(design::DesignedRobot design,
+                                    const design::CoupledModelOptions& physics);
 
 }  // namespace skinbot::pipeline

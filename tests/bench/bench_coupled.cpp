@@ -135,19 +135,12 @@ void BM_Condensation_beetle_skinbot(benchmark::State& state) {
   std::vector<int> contact, selected;
   std::vector<cp::ContactGroup> groups;
   if (per_patch) {
-    for (const auto& p : sr.soles) {
-      cp::ContactGroup g;
-      g.vertices = p.vertices;
-      double total = 0;
-      for (int v : p.vertices) total += sr.model.skin.vertex_mass_kg[v];
-      for (int v : p.vertices) g.weights.push_back(sr.model.skin.vertex_mass_kg[v] / total);
-      groups.push_back(g);
-    }
+    groups = sr.sole_groups;
   } else {
     for (int v : sr.model.contact.candidates)
-      if (sr.shell.tets.V(v, 2) < 1.5e-3) contact.push_back(v);
+      if (sr.design.shell.tets.V(v, 2) < 1.5e-3) contact.push_back(v);
   }
-  for (const auto& p : sr.soles) selected.push_back(p.vertices.front());
+  for (const auto& p : sr.design.soles) selected.push_back(p.vertices.front());
   double fact = 0, solve = 0, total = 0;
   int n = 0;
   for (auto _ : state) {

@@ -57,8 +57,8 @@ Frame& frame(int vertices) {
   f->sr = pipeline::buildSkinnedRobot(robot, o);
   f->d = std::make_unique<cp::CoupledData>(f->sr.model, f->sr.q0);
   for (int v : f->sr.model.contact.candidates)
-    if (f->sr.shell.tets.V(v, 2) < 1.5e-3) f->contact.push_back(v);
-  for (const auto& p : f->sr.soles) f->selected.push_back(p.vertices.front());
+    if (f->sr.design.shell.tets.V(v, 2) < 1.5e-3) f->contact.push_back(v);
+  for (const auto& p : f->sr.design.soles) f->selected.push_back(p.vertices.front());
   const int nj = f->sr.model.skeleton.numJoints();
   const int nf = 3 * static_cast<int>(f->contact.size());
   for (int e = 0; e < kEvaluations; ++e) {

@@ -26,7 +26,7 @@ inline const BeetleSkin& beetleSkin() {
                                 "robot.toml");
     pipeline::SkinnedRobotOptions o;
     o.skin_vertices = 3000;
-    s.shell = pipeline::buildSkinnedRobot(s.robot, o).shell;
+    s.shell = pipeline::buildSkinnedRobot(s.robot, o).design.shell;
     return s;
   }();
   return b;

@@ -30,7 +30,7 @@ TEST(FabricationMoldsHeavy, BeetlePiecesAndMoldsAreClosed) {
   pipeline::SkinnedRobotOptions o;
   o.skin_vertices = big ? robot.skin.tet_mesh_vertices : 3000;
   auto t0 = std::chrono::steady_clock::now();
-  const design::SkinShell shell = pipeline::buildSkinnedRobot(robot, o).shell;
+  const design::SkinShell shell = pipeline::buildSkinnedRobot(robot, o).design.shell;
   const double t_skin = secondsSince(t0);
   t0 = std::chrono::steady_clock::now();
   const std::vector<fab::SkinPiece> pieces = fab::splitSkinPieces(shell, robot);
@@ -68,7 +68,7 @@ TEST(FabricationMoldsHeavy, MonsterAndLizardPiecesAndMoldsAreClosed) {
                                                       "robots" / name / "robot.toml");
     pipeline::SkinnedRobotOptions o;
     o.skin_vertices = 3000;
-    const design::SkinShell shell = pipeline::buildSkinnedRobot(robot, o).shell;
+    const design::SkinShell shell = pipeline::buildSkinnedRobot(robot, o).design.shell;
     const std::vector<fab::SkinPiece> pieces = fab::splitSkinPieces(shell, robot);
     ASSERT_EQ(pieces.size(), 6u);
     size_t tets = 0;

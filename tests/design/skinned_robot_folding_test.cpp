@@ -18,19 +18,19 @@ TEST(SkinnedRobotFolding, AnkleFoldsAddVerticesAndKeepTheShellValid) {
   ASSERT_EQ(robot.skin.folding_regions.size(), 4u);  // the four ankles
   const pipeline::SkinnedRobot folded = pipeline::buildSkinnedRobot(robot, so);
   // The grooves are resolved by local refinement: more vertices, the same glue links.
-  EXPECT_GT(folded.shell.tets.numVertices(), smooth.shell.tets.numVertices());
-  EXPECT_EQ(folded.shell.quality.inverted_final, 0);
-  EXPECT_GT(folded.shell.quality.min_dihedral_deg, 0.0);
-  ASSERT_EQ(folded.glue.count_per_link.size(), smooth.glue.count_per_link.size());
-  for (size_t i = 0; i < folded.glue.count_per_link.size(); ++i)
-    EXPECT_GT(folded.glue.count_per_link[i], 0) << robot.links[i].name;
+  EXPECT_GT(folded.design.shell.tets.numVertices(), smooth.design.shell.tets.numVertices());
+  EXPECT_EQ(folded.design.shell.quality.inverted_final, 0);
+  EXPECT_GT(folded.design.shell.quality.min_dihedral_deg, 0.0);
+  ASSERT_EQ(folded.design.glue.count_per_link.size(), smooth.design.glue.count_per_link.size());
+  for (size_t i = 0; i < folded.design.glue.count_per_link.size(); ++i)
+    EXPECT_GT(folded.design.glue.count_per_link[i], 0) << robot.links[i].name;
   // The folded outer surface has a larger area than the smooth one.
   auto area = [](const pipeline::SkinnedRobot& s) {
     double a = 0;
-    const auto& V = s.shell.tets.V;
-    for (int f = 0; f < s.outer_faces.rows(); ++f) {
-      const Vec3 p = V.row(s.outer_faces(f, 0)), q = V.row(s.outer_faces(f, 1)),
-                 r = V.row(s.outer_faces(f, 2));
+    const auto& V = s.design.shell.tets.V;
+    for (int f = 0; f < s.design.shell.outer_faces.rows(); ++f) {
+      const Vec3 p = V.row(s.design.shell.outer_faces(f, 0)), q = V.row(s.design.shell.outer_faces(f, 1)),
+                 r = V.row(s.design.shell.outer_faces(f, 2));
       a += 0.5 * (q - p).cross(r - p).norm();
     }
     return a;
