@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "physics/contact/support_polygon.h"
 #include "physics/fem/skin_stress.h"
 #include "physics/multibody/center_of_mass.h"
 #include "physics/multibody/forward_kinematics.h"
@@ -11,6 +10,33 @@
 namespace skinbot::pipeline {
 namespace cp = physics::coupling;
 namespace mb = physics::multibody;
+
+namespace {
+
+/// Convex hull (counter-clockwise) of 2D points, monotone chain.
+std::vector<Vec2> convexHull(std::vector<Vec2> p) {
+  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  if (p.size() < 3) return p;
+  std::vector<Vec2> h(2 * p.size());
+  size_t k = 0;
+  auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+}  // namespace
 
 StepMeasures measureStep(const cp::CoupledModel& model, cp::CoupledData& data, mb::Data& mbd) {
   StepMeasures m;
@@ -29,7 +55,7 @@ StepMeasures measureStep(const cp::CoupledModel& model, cp::CoupledData& data, m
     moment += data.contact_force[k].z() * p.head<2>();
   }
   if (m.normal_force_n > 1e-9) m.p_WCop = Vec2(moment / m.normal_force_n);
-  m.support_polygon = physics::contact::supportPolygon(m.contact_xy);
+  m.support_polygon = convexHull(m.contact_xy);
   return m;
 }
 
