@@ -60,6 +60,20 @@ void buildOuterSurface(const RobotSpec& robot, int surface_vertices, DesignedRob
           " surface vertices had no inward offset direction): the body was dilated by " +
           fmt(1e3 * out.body_dilation_m, 2) + " mm before meshing the skin");
     }
+    // The robot stands on the ground plane z = 0: skin below it (a dilated or remeshed foot
+    // bulging under the body's lowest point) is pressed flat onto it, as a sole would be cut.
+    double below_m = 0;
+    int pressed = 0;
+    for (int v = 0; v < out.smooth_surface.numVertices(); ++v)
+      if (out.smooth_surface.V(v, 2) < 0) {
+        below_m = std::max(below_m, -out.smooth_surface.V(v, 2));
+        out.smooth_surface.V(v, 2) = 0;
+        ++pressed;
+      }
+    if (pressed > 0)
+      out.warnings.push_back(std::to_string(pressed) +
+                             " skin surface vertices lay below the ground (up to " +
+                             fmt(1e3 * below_m, 2) + " mm) and were pressed onto it (flat soles)");
     if (out.surface_relax.relaxed_vertices > 0)
       out.warnings.push_back(std::to_string(out.surface_relax.relaxed_vertices) +
                              " vertices of the remeshed body surface were relaxed (moved by up to " +

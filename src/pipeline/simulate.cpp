@@ -93,7 +93,7 @@ LoopResult runSteps(const Scenario& sc, const SkinnedRobot& sr, cp::CoupledData&
                  " steps done");
       break;
     }
-    const StepMeasures m = measureStep(model, data, mbd);
+    const StepMeasures m = cp::measureStep(model, data, mbd);
     recordStep(out.rec, t_next, data, rep, m);
     if (s % every == 0 || s + 1 == out.steps_requested)
       recordSnapshot(out.rec, t_next, model, data, mbd, robot, sr.design.shell.surface_vertices, m);

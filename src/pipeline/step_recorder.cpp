@@ -11,54 +11,6 @@ namespace skinbot::pipeline {
 namespace cp = physics::coupling;
 namespace mb = physics::multibody;
 
-namespace {
-
-/// Convex hull (counter-clockwise) of 2D points, monotone chain.
-std::vector<Vec2> convexHull(std::vector<Vec2> p) {
-  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  if (p.size() < 3) return p;
-  std::vector<Vec2> h(2 * p.size());
-  size_t k = 0;
-  auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
-    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-  };
-  for (size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
-    h[k++] = p[i - 1];
-  }
-  h.resize(k - 1);
-  return h;
-}
-
-}  // namespace
-
-StepMeasures measureStep(const cp::CoupledModel& model, cp::CoupledData& data, mb::Data& mbd) {
-  StepMeasures m;
-  const Vec3 com_sk = mb::centerOfMass(model.skeleton, mbd, data.q);
-  Vec3 skin_mc = Vec3::Zero();
-  for (int v = 0; v < model.skin.numVertices(); ++v)
-    skin_mc += model.skin.vertex_mass_kg[v] * data.fem.x.segment<3>(3 * v);
-  const double m_sk = model.skeleton.totalMass();
-  m.p_WCom = (com_sk * m_sk + skin_mc) / (m_sk + model.skin.total_mass_kg);
-  Vec2 moment = Vec2::Zero();
-  for (size_t k = 0; k < data.candidates.size(); ++k) {
-    if (data.contact_mode[k] == cp::ContactMode::kFree) continue;
-    const Vec3 p = data.fem.x.segment<3>(3 * data.candidates[k]);
-    m.contact_xy.push_back(p.head<2>());
-    m.normal_force_n += data.contact_force[k].z();
-    moment += data.contact_force[k].z() * p.head<2>();
-  }
-  if (m.normal_force_n > 1e-9) m.p_WCop = Vec2(moment / m.normal_force_n);
-  m.support_polygon = convexHull(m.contact_xy);
-  return m;
-}
-
 void startRecord(SimulationRecord& rec, const design::RobotSpec& robot) {
   auto& csv = rec.csv;
   csv << "time_s,root_x_m,root_y_m,root_z_m,quat_w,quat_x,quat_y,quat_z";

@@ -12,22 +12,12 @@
 #include "design/robot_spec.h"
 #include "physics/coupling/coupled_model.h"
 #include "physics/coupling/coupled_step.h"
+#include "physics/coupling/step_measures.h"
 #include "physics/multibody/data.h"
 
 namespace skinbot::pipeline {
 
-/// What one step gives (world frame W, z up, ground z = 0).
-struct StepMeasures {
-  Vec3 p_WCom = Vec3::Zero();  ///< centre of mass of skeleton + skin (m)
-  double normal_force_n = 0;   ///< total ground normal force on the skin (N)
-  std::optional<Vec2> p_WCop;  ///< centre of pressure (x, y, m) when normal_force_n > 0
-  std::vector<Vec2> contact_xy;       ///< active contact vertices (x, y, m)
-  std::vector<Vec2> support_polygon;  ///< their convex hull, counter-clockwise (m)
-};
-
-/// Measures the state `data` after a step. `mbd` is a workspace of model.skeleton.
-StepMeasures measureStep(const physics::coupling::CoupledModel& model,
-                         physics::coupling::CoupledData& data, physics::multibody::Data& mbd);
+using physics::coupling::StepMeasures;
 
 /// What one video frame draws (kept until the stress range of the whole run is known).
 struct FrameSnapshot {

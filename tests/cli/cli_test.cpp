@@ -101,6 +101,11 @@ TEST(Cli, RunWritesACompleteRunDirectory) {
   const std::string text = shell("pdftotext -layout " + (out / "report.pdf").string() + " -");
   EXPECT_NE(text.find("beetle"), std::string::npos);
   EXPECT_NE(text.find("3.9"), std::string::npos) << "weight in the summary table";
+  // One skin mass everywhere: the tetrahedral shell's, at the top and in the design section,
+  // and no estimate beside it in the report.
+  EXPECT_DOUBLE_EQ(s["skin_mass_kg"].get<double>(), s["design"]["skin_mass_kg"].get<double>());
+  EXPECT_DOUBLE_EQ(s["mass_breakdown_kg"]["skin"].get<double>(), s["skin_mass_kg"].get<double>());
+  EXPECT_EQ(text.find("estimate"), std::string::npos) << "the report shows an estimated mass";
   EXPECT_NE(text.find("12"), std::string::npos) << "motor joints in the summary table";
   EXPECT_NE(text.find(std::to_string(s["skin_vertices"].get<int>())), std::string::npos)
       << "skin vertices in the table";

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "design/design_robot.h"
+#include "core/error.h"
 #include "io/urdf_writer.h"
 #include "physics/multibody/data.h"
 #include "physics/multibody/forward_kinematics.h"
