@@ -5,8 +5,35 @@
 #include "core/error.h"
 #include "design/robot_spec.h"
 #include "io/config.h"
+#include "motion/motion_spec.h"
+#include "pipeline/joint_targets.h"
 
 namespace skinbot::pipeline {
+
+namespace {
+
+/// Reads `[motion] targets_csv` against the robot's joints and samples it at every plan frame.
+/// A CSV-only motion without duration_s lasts until the CSV's last row.
+void sampleTargetsCsv(const io::ConfigSection& m, const std::filesystem::path& robot_file,
+                      motion::MotionSpec& spec) {
+  JointTargets targets;
+  try {
+    const design::RobotSpec robot = design::loadRobot(robot_file, false);
+    targets = readJointTargets(spec.targets_csv, robot);
+  } catch (const Error& e) {
+    m.fail("targets_csv", e.what());
+  }
+  if (spec.gait == "csv" && !m.has("duration_s")) {
+    if (targets.t.back() <= 0)
+      m.fail("targets_csv", "the CSV's last time_s must be above 0 (it sets the duration)");
+    spec.duration_s = targets.t.back();
+  }
+  const int frames = motion::planFrameCount(spec);
+  spec.targets_rad.resize(frames);
+  for (int i = 0; i < frames; ++i) spec.targets_rad[i] = targets.at(i * spec.timestep_s);
+}
+
+}  // namespace
 
 Scenario loadScenario(const std::filesystem::path& file) {
   const io::ConfigDoc doc = io::loadToml(file);
@@ -28,15 +55,11 @@ Scenario loadScenario(const std::filesystem::path& file) {
   sc.finish();
 
   const io::ConfigSection m = root.section("motion", true);
-  s.motion.gait = m.choice(
-      "gait", {"walk", "trot", "stand", "lift_single", "lift_double", "ankle_fold"}, s.motion.gait);
-  s.motion.speed_m_s = m.number("speed_m_s", 0.0, 2.0, s.motion.speed_m_s);
-  s.motion.cycle_s = m.number("cycle_s", 1e-3, 60.0, s.motion.cycle_s);
-  s.motion.cycles = m.integer("cycles", 1, 100, s.motion.cycles);
-  s.motion.step_height_m = m.number("step_height_m", 0.0, 0.5, s.motion.step_height_m);
-  s.motion.timestep_s = m.number("timestep_s", 1e-4, 0.1, s.motion.timestep_s);
-  s.motion.duration_s = m.number("duration_s", 1e-3, 600.0, s.motion.duration_s);
-  m.finish();
+  s.motion = motion::readMotionSpec(m);
+  if (!s.motion.targets_csv.empty()) sampleTargetsCsv(m, s.robot_file, s.motion);
+  const io::ConfigSection pl = root.section("planner", true);
+  s.planner = motion::readPlannerWeights(pl);
+  pl.finish();
 
   const io::ConfigSection o = root.section("output", true);
   s.output.renders = o.boolean("renders", s.output.renders);

@@ -5,19 +5,13 @@
 #include <string>
 
 #include "core/types.h"
+#include "motion/motion_spec.h"
 
 namespace skinbot::pipeline {
 
-/// The motion the user wishes for. Read and validated now; the motion stage consumes it.
-struct MotionWish {
-  std::string gait = "walk";    ///< walk | trot | stand | lift_single | lift_double | ankle_fold
-  double speed_m_s = 0.05;      ///< forward speed, [0, 2]
-  double cycle_s = 2.5;         ///< gait cycle duration, (0, 60]
-  int cycles = 1;               ///< cycles to plan, [1, 100]
-  double step_height_m = 0.03;  ///< swing foot clearance, [0, 0.5]
-  double timestep_s = 0.005;    ///< frame time step, [1e-4, 0.1]
-  double duration_s = 2.0;      ///< for non-periodic motions (stand, lifts, ankle_fold)
-};
+/// The motion the user wishes for (`[motion]`): the full motion spec (motion/motion_spec.h),
+/// targets_csv already sampled per frame against the scenario's robot.
+using MotionWish = motion::MotionSpec;
 
 /// What to write into the run directory.
 struct OutputWish {
@@ -67,6 +61,7 @@ struct Scenario {
   std::string name, description;
   std::filesystem::path robot_file;  ///< resolved robot.toml
   MotionWish motion;
+  motion::PlannerWeights planner;  ///< [planner.spacetime_weights], [planner.frame_weights]
   OutputWish output;
   SimulationWish simulation;
   DesignWish design;
@@ -74,6 +69,9 @@ struct Scenario {
 
 /// Loads and validates a scenario; errors name the file, line and key. The robot
 /// reference is resolved (path relative to the scenario, or a built-in robot name).
+/// With `[motion] targets_csv` the robot is loaded (without its mesh) to check the CSV's
+/// joint names, and the CSV is sampled at every plan frame (MotionSpec::targets_rad); a
+/// CSV-only motion (no `gait`) lasts until the CSV's last row unless duration_s is given.
 Scenario loadScenario(const std::filesystem::path& file);
 
 }  // namespace skinbot::pipeline
