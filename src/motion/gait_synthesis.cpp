@@ -57,6 +57,23 @@ int footOrderIndex(const std::string& leg) {
   return -1;
 }
 
+/// Step 0: the invariants readMotionSpec guarantees, checked again for specs built in code.
+void checkSpec(const MotionSpec& spec) {
+  if (!(spec.timestep_s > 0)) failKey(spec, "timestep_s", "expected a time step above 0 s");
+  if (std::find(gaitPresets().begin(), gaitPresets().end(), spec.gait) == gaitPresets().end() &&
+      spec.gait != "csv")
+    failKey(spec, "gait", "\"" + spec.gait + "\" is not a gait preset");
+  if (planFrameCount(spec) < 2) failKey(spec, "duration_s", "the motion needs at least 2 frames");
+  if (!isLocomotionGait(spec.gait)) return;
+  const double n = spec.cycle_s / spec.timestep_s;
+  if (!(n >= 2) || std::abs(n - std::round(n)) > 1e-6 * n)
+    failKey(spec, "cycle_s", "expected a whole number (>= 2) of timestep_s");
+  if (!(spec.duty_factor > 0 && spec.duty_factor < 1))
+    failKey(spec, "duty_factor", "expected a value strictly inside (0, 1)");
+  for (double phi : spec.phase_offsets)
+    if (!(phi >= 0 && phi < 1)) failKey(spec, "phase_offsets", "expected values in [0, 1)");
+}
+
 /// Step 1: one FootPlan per leg (its last link), in link order, with the rest soles.
 std::vector<FootPlan> makeFeet(const design::RobotSpec& robot, std::vector<Vec3>& rest_soles) {
   std::map<std::string, int> last_link;
@@ -310,6 +327,7 @@ Vec3 restCom(const design::RobotSpec& robot) {
 }
 
 GaitPlan synthesizeGait(const MotionSpec& spec, const design::RobotSpec& robot) {
+  checkSpec(spec);
   GaitPlan plan;
   plan.gait = spec.gait;
   plan.timestep_s = spec.timestep_s;

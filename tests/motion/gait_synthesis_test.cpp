@@ -351,6 +351,14 @@ TEST(GaitSynthesis, RobotsThatDoNotFitTheSpecAreErrorsNamingTheKey) {
     EXPECT_THAT(e.what(), HasSubstr("middle_left"));
   }
   EXPECT_NO_THROW(planOf("gait = \"stand\"\n", six));  // standing needs no leg names
+  MotionSpec built;  // built in code, not read: the same checks apply
+  built.duty_factor = 1.0;
+  try {
+    synthesizeGait(built, beetle());
+    ADD_FAILURE() << "duty factor 1 was accepted";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("key 'motion.duty_factor'"));
+  }
   MotionSpec s = specOf("gait = \"stand\"\n");
   s.targets_csv = "t.csv";
   s.targets_rad.assign(3, VecX::Zero(12));

@@ -1,7 +1,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -103,6 +106,33 @@ TEST(ScenarioMotion, ACsvIsSampledAtEveryFrame) {
   EXPECT_NEAR(plan.joint_targets_rad[25][knee], 0.25, 1e-12);
   for (const auto& f : plan.feet)
     for (char st : f.stance) EXPECT_TRUE(st);
+}
+
+/// Exit status and output (stdout + stderr) of `skinbot ARGS`.
+std::pair<int, std::string> runSkinbot(const std::string& args) {
+  FILE* p = popen((std::string(SKINBOT_BINARY) + " " + args + " 2>&1").c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+TEST(ScenarioMotion, BadMotionInputExitsTwoNamingTheKeyAndWritesNothing) {
+  const fs::path d = freshDir("cli");
+  write(d / "t.csv", "time_s,front_left_knee,no_such_joint\n0,0,0\n");
+  const std::pair<const char*, const char*> cases[] = {
+      {"speed_m_s = -0.1\n", "motion.speed_m_s"},
+      {"duty_factor = 1.0\n", "motion.duty_factor"},
+      {"gait = \"stand\"\ntargets_csv = \"t.csv\"\n", "motion.targets_csv"}};
+  for (const auto& [keys, key] : cases) {
+    write(d / "s.toml", kHead + "[motion]\n" + keys);
+    const auto [code, out] =
+        runSkinbot("simulate " + (d / "s.toml").string() + " --out " + (d / "out").string());
+    EXPECT_EQ(code, 2) << out;
+    EXPECT_THAT(out, HasSubstr(std::string("key '") + key + "'"));
+    EXPECT_FALSE(fs::exists(d / "out")) << key;
+  }
 }
 
 }  // namespace
