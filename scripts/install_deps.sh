@@ -18,6 +18,7 @@ PACKAGES=(
   libmujoco-dev libqhull-dev libexpat1-dev
   libbullet-dev
   ffmpeg poppler-utils
+  gcc-avr avr-libc binutils-avr arduino-core-avr
 )
 
 missing=()
