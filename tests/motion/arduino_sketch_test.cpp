@@ -203,10 +203,13 @@ class ArduinoSketchCompile : public ::testing::Test {
     const fs::path src = b.dir / (name + ".cpp"), obj = b.dir / (name + ".o"),
                    elf = b.dir / (name + ".elf"), log = b.dir / (name + ".log");
     io::writeFileAtomic(src, "#include <Arduino.h>\n" + sketch);
-    const std::string cc = "avr-g++ -x c++ " + b.flags +
-                           " -std=gnu++11 -fno-exceptions -fno-threadsafe-statics -Wall -c " +
-                           src.string() + " -o " + obj.string();
+    const std::string cc =
+        "avr-g++ -x c++ " + b.flags +
+        " -std=gnu++11 -fno-exceptions -fno-threadsafe-statics -Wall -Wextra -c " + src.string() +
+        " -o " + obj.string();
     EXPECT_EQ(run(cc, log), 0) << cc << "\n" << tail(log);
+    EXPECT_EQ(tail(log).find("warning:"), std::string::npos) << "the sketch compiles cleanly\n"
+                                                             << tail(log);
     std::string link =
         "avr-gcc -mmcu=atmega2560 -Os -Wl,--gc-sections -o " + elf.string() + " " + obj.string();
     for (const fs::path& o : b.objects) link += " " + o.string();

@@ -11,6 +11,9 @@ namespace {
 const uint8_t kTimers = 4;
 const uint16_t kTicksPerUs = 2;  // clk / 8 at 16 MHz
 const uint16_t kFrameTicks = REFRESH_INTERVAL * kTicksPerUs;
+// The pin falls an interrupt entry after the compare match: pulses measured 4.6 us long in
+// simavr without this trim.
+const uint16_t kTrimTicks = 9;
 
 struct Channel {
   volatile uint8_t* port;
@@ -35,7 +38,7 @@ inline void onCompare(uint8_t g, volatile uint16_t& tcnt, volatile uint16_t& ocr
   }
   ++c;
   if (c < SERVOS_PER_TIMER && g * SERVOS_PER_TIMER + c < channel_count) {
-    ocr = tcnt + group[c].ticks;
+    ocr = tcnt + group[c].ticks - kTrimTicks;
     if (group[c].active) *group[c].port |= group[c].mask;
   } else {
     const uint16_t soon = tcnt + 8;
