@@ -23,19 +23,19 @@ struct FootPlan {
 
 /// The whole wish. Frame i is at time i * timestep_s, i = 0 .. frames - 1.
 struct GaitPlan {
-  std::string gait;             ///< the preset or "csv" (explicit targets)
-  double timestep_s = 0.005;    ///< (s, > 0)
-  int frames = 0;               ///< >= 2
-  double cycle_s = 0;           ///< one gait cycle (s); 0 for non-periodic motions
-  bool periodic = false;        ///< the last frame should equal the first (joint angles)
-  std::vector<FootPlan> feet;   ///< in link order
-  std::vector<Vec3> p_WCom;     ///< #frames: wished centre of mass (m, W)
-  std::vector<double> yaw_rad;  ///< #frames: wished heading of the torso (rad, about +z)
+  std::string gait;          ///< the preset or "csv" (explicit targets)
+  double timestep_s = 0.005; ///< (s, > 0)
+  int frames = 0;            ///< >= 2
+  double cycle_s = 0;        ///< one gait cycle (s); 0 for non-periodic motions
+  bool periodic = false;     ///< the last frame should equal the first (joint angles)
+  std::vector<FootPlan> feet;     ///< in link order
+  std::vector<Vec3> p_WCom;       ///< #frames: wished centre of mass (m, W)
+  std::vector<double> yaw_rad;    ///< #frames: wished heading of the torso (rad, about +z)
   /// #frames by #joints wished joint angles (rad) when the motion gives them (targets_csv,
   /// ankle_fold); empty otherwise.
   std::vector<VecX> joint_targets_rad;
-  double speed_m_s = 0;        ///< forward speed asked (m/s)
-  double turn_rate_rad_s = 0;  ///< yaw rate asked (rad/s)
+  double speed_m_s = 0;       ///< forward speed asked (m/s)
+  double turn_rate_rad_s = 0; ///< yaw rate asked (rad/s)
 };
 
 }  // namespace skinbot::motion
