@@ -235,8 +235,14 @@ std::string servoProgramCsv(const ServoProgram& p) {
   out += "\n";
   for (int k = 0; k < p.frames(); ++k) {
     out += num(p.time_s[static_cast<size_t>(k)], "%.6f");
-    for (int s = 0; s < p.numServos(); ++s) out += "," + num(p.angle_deg(k, s), "%.4f");
-    for (int s = 0; s < p.numServos(); ++s) out += "," + std::to_string(p.pulse_us(k, s));
+    for (int s = 0; s < p.numServos(); ++s) {
+      out += ',';
+      out += num(p.angle_deg(k, s), "%.4f");
+    }
+    for (int s = 0; s < p.numServos(); ++s) {
+      out += ',';
+      out += std::to_string(p.pulse_us(k, s));
+    }
     out += "\n";
   }
   return out;

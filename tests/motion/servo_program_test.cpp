@@ -163,6 +163,28 @@ TEST(ServoProgram, StepLagsAtExactlyTheMaxSpeed) {
   }
 }
 
+// A move of exactly one step per frame is at the limit, not beyond it: not counted.
+TEST(ServoProgram, AMoveOfExactlyOneStepIsNotLimited) {
+  const design::RobotSpec r = tinyRobot();
+  const double step = 7.5 / 50;
+  std::vector<double> t;
+  std::vector<VecX> q;
+  sample(
+      0.005, 201,
+      [&](double tt) {
+        VecX v = VecX::Zero(3);
+        v[0] = tt > 0.5025 ? 2 * step : 0.0;  // two steps' worth at frame 26
+        v[2] = tt > 0.5025 ? step : 0.0;      // exactly one step
+        return v;
+      },
+      t, q);
+  const motion::ServoProgram p = motion::makeServoProgram(r, t, q);
+  EXPECT_EQ(p.servos[0].limited_frames, 1);  // frame 26 lags, frame 27 moves exactly a step
+  EXPECT_EQ(p.servos[1].limited_frames, 0);
+  EXPECT_NEAR(p.angle_deg(27, 0) * kDeg, 2 * step, 1e-12);
+  EXPECT_NEAR(p.angle_deg(26, 1) * kDeg, step, 1e-12);
+}
+
 TEST(ServoProgram, PulseMappingDefaults) {
   const motion::ServoPulseMapping m;
   EXPECT_DOUBLE_EQ(motion::servoPulseUs(m, 0.0, 1), 1500.0);
