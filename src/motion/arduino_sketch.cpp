@@ -15,8 +15,19 @@ constexpr int kMaxServos = 48;            // Servo library on the Mega: 12 per 1
 constexpr int kMinPin = 2, kMaxPin = 69;  // 0/1 serial; 54..69 are A0..A15
 constexpr long kChunkBytes = 32000;       // avr-gcc objects stay below 32767 bytes
 constexpr double kDeg = 180.0 / std::numbers::pi;
-// Servo::attach(pin, min, max) keeps min/max as int8_t steps of 4 µs around 544 / 2400 µs.
-constexpr double kServoLibMinUs = 544 - 4 * 128, kServoLibMaxUs = 2400 + 4 * 127;
+// Servo::attach(pin, min, max) keeps min and max as int8_t counts of 4 µs steps:
+// (544 - min) / 4 and (2400 - max) / 4, truncated; writeMicroseconds clamps to the result.
+constexpr long kServoLibMinUs = 544 - 4 * 127, kServoLibMaxUs = 2400 + 4 * 128;
+
+/// attach()'s min argument: a whole number of 4 µs steps from 544 µs, at or below `min_us`.
+long servoLibMin(double min_us) {
+  return 544 - 4 * static_cast<long>(std::ceil((544 - min_us) / 4));
+}
+
+/// attach()'s max argument: a whole number of 4 µs steps from 2400 µs, at or above `max_us`.
+long servoLibMax(double max_us) {
+  return 2400 + 4 * static_cast<long>(std::ceil((max_us - 2400) / 4));
+}
 
 std::string num(double v, const char* fmt = "%.6g") {
   char buf[64];
@@ -56,10 +67,11 @@ void validate(const ServoProgram& p, const ArduinoOptions& o) {
       throwBadInput("Arduino sketch: joint '" + c.joint + "' is on pin " + std::to_string(c.pin) +
                     "; a Mega 2560 servo pin is " + std::to_string(kMinPin) + ".." +
                     std::to_string(kMaxPin) + " (0/1 are the serial port)");
-  if (p.mapping.min_pulse_us < kServoLibMinUs || p.mapping.max_pulse_us > kServoLibMaxUs)
+  if (servoLibMin(p.mapping.min_pulse_us) < kServoLibMinUs ||
+      servoLibMax(p.mapping.max_pulse_us) > kServoLibMaxUs)
     throwBadInput("Arduino sketch: pulse range [" + num(p.mapping.min_pulse_us) + ", " +
                   num(p.mapping.max_pulse_us) + "] µs; the Servo library takes [" +
-                  num(kServoLibMinUs) + ", " + num(kServoLibMaxUs) + "] µs");
+                  std::to_string(kServoLibMinUs) + ", " + std::to_string(kServoLibMaxUs) + "] µs");
   const long bytes = servoTableBytes(p), budget = o.flash_bytes - o.reserved_code_bytes;
   if (bytes > budget) {
     const long fit = maxServoTableFrames(p.numServos(), o);
@@ -120,10 +132,9 @@ std::string constants(const ServoProgram& p, const ArduinoOptions& o, long chunk
   s += "const unsigned long kAttachIntervalMs = " +
        std::to_string(std::lround(o.attach_interval_s * 1000)) + "UL;\n";
   s += std::string("const bool kLoop = ") + (o.loop ? "true" : "false") + ";\n";
-  s += "const int kMinPulseUs = " +
-       std::to_string(static_cast<long>(std::floor(p.mapping.min_pulse_us))) + ";\n";
-  s += "const int kMaxPulseUs = " +
-       std::to_string(static_cast<long>(std::ceil(p.mapping.max_pulse_us))) + ";\n";
+  // attach(pin, min, max) range: holds [min_pulse_us, max_pulse_us] exactly in 4 µs steps.
+  s += "const int kMinPulseUs = " + std::to_string(servoLibMin(p.mapping.min_pulse_us)) + ";\n";
+  s += "const int kMaxPulseUs = " + std::to_string(servoLibMax(p.mapping.max_pulse_us)) + ";\n";
   s += "const uint8_t kPins[kServoCount] = {";
   for (int i = 0; i < p.numServos(); ++i)
     s += (i ? ", " : "") + std::to_string(p.servos[static_cast<size_t>(i)].pin);

@@ -35,7 +35,7 @@ long maxServoTableFrames(int servos, const ArduinoOptions& options);
 /// Throws Error(kBadInput) when the table does not fit (the message names its size, the budget
 /// and the longest program that fits), for more than 48 servos (the Servo library's Mega
 /// limit), pins outside 2..69, a frame period that is not a whole number of milliseconds, a
-/// pulse range the Servo library cannot take ([32, 2908] µs), or bad options.
+/// pulse range the Servo library cannot take (attach() holds [36, 2912] µs), or bad options.
 std::string arduinoSketch(const ServoProgram& program, const ArduinoOptions& options = {});
 
 /// Writes arduinoSketch atomically to `path` (the Arduino IDE wants NAME/NAME.ino).

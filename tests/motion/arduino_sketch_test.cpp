@@ -354,6 +354,17 @@ TEST(ArduinoSketch, ErrorsNameWhatIsWrong) {
   m = errorOf([&] { motion::arduinoSketch(odd_rate); });
   EXPECT_NE(m.find("60 Hz"), std::string::npos) << m;
 
+  // attach()'s range is kept in 4 µs steps from 544 / 2400 µs: it must hold the mapping's range.
+  motion::ServoProgram odd_range = p;
+  odd_range.mapping.min_pulse_us = 502;
+  odd_range.mapping.max_pulse_us = 2497;
+  const std::string sketch = motion::arduinoSketch(odd_range);
+  EXPECT_NE(sketch.find("const int kMinPulseUs = 500;"), std::string::npos);
+  EXPECT_NE(sketch.find("const int kMaxPulseUs = 2500;"), std::string::npos);
+  odd_range.mapping.min_pulse_us = 30;  // (544 - 30) / 4 = 128 does not fit an int8_t
+  m = errorOf([&] { motion::arduinoSketch(odd_range); });
+  EXPECT_NE(m.find("[36, 2912]"), std::string::npos) << m;
+
   motion::ArduinoOptions o;
   o.start_delay_s = -1;
   m = errorOf([&] { motion::arduinoSketch(p, o); });
