@@ -58,7 +58,13 @@ TEST(ToCoupledModel, SkeletonHasThePartsMassesAndInertias) {
     const Vec3 p_WCom = mbd.p_WL[i] + mbd.R_WL[i] * l.p_LCom;
     EXPECT_LT((p_WCom - designed.p_WCom).norm(), 1e-9) << designed.name;
     const Mat3 I_W = mbd.R_WL[i] * l.I_Com_L * mbd.R_WL[i].transpose();
-    EXPECT_LT((I_W - designed.I_Com_W).norm(), 1e-9 * designed.I_Com_W.norm()) << designed.name;
+    // toMultibodyModel keeps every inertia positive definite by adding 1e-9 kg·m² x I.
+    const Mat3 I_reg = designed.I_Com_W + 1e-9 * Mat3::Identity();
+    EXPECT_LT((I_W - I_reg).norm(), 1e-9 * designed.I_Com_W.norm()) << designed.name;
+    if (i > 0)  // the torso adds the payload box to its parts
+      EXPECT_LT((I_W - d.links[i].mass.total.I_Com_W).norm(),
+                1e-9 * designed.I_Com_W.norm() + 2e-9)
+          << designed.name << ": the parts' inertia";
   }
   // The URDF the design writes carries the same masses.
   const std::vector<double> urdf =
