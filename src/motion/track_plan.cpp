@@ -113,6 +113,20 @@ TrackingResult trackPlan(const cp::CoupledModel& model, const VecX& q0, const Ve
   std::vector<double> step_s;
   Vec2 rp_lo = Vec2::Constant(1e9), rp_hi = Vec2::Constant(-1e9);
   res.cop_margin_min_m = 1e9;
+  const int lead_steps = static_cast<int>(std::lround(opt.lead_in_s / plan.timestep_s));
+  const VecX rest_angles = q0.tail(nj);
+  for (int s = 1; s <= lead_steps; ++s) {
+    const double u = static_cast<double>(s) / lead_steps, w = u * u * (3 - 2 * u);
+    act.target_rad = (1 - w) * rest_angles + w * targets.front();
+    try {
+      cp::coupledStep(model, data, act, newton);
+    } catch (const Error& e) {
+      res.failure = "lead-in step " + std::to_string(s) + ": " + e.what();
+      log::warn("tracking stopped: " + res.failure);
+      return res;
+    }
+  }
+  const VecX q_start = data.q;
   for (int i = 0; i < plan.frames; ++i) {
     cp::StepMeasures m;
     if (i > 0) {
@@ -179,11 +193,12 @@ TrackingResult trackPlan(const cp::CoupledModel& model, const VecX& q0, const Ve
                                        (data.q.head<3>() - planned_root[static_cast<size_t>(i)]).norm());
     res.frames.push_back(std::move(fr));
   }
+  if (res.frames.empty()) return res;
   const int steps = static_cast<int>(res.frames.size()) - 1;
   if (steps > 0) res.saturated_fraction /= steps;
   if (res.cop_margin_min_m > 1e8) res.cop_margin_min_m = 0;
   res.backward_slips = slips.slips;
-  const Vec2 d = (res.frames.back().q.head<2>() - q0.head<2>());
+  const Vec2 d = (res.frames.back().q.head<2>() - q_start.head<2>());
   res.distance_m = d.dot(heading);
   const double duration = res.frames.back().t_s;
   res.speed_m_s = duration > 0 ? res.distance_m / duration : 0.0;

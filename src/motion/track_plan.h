@@ -19,6 +19,10 @@ struct TrackingOptions {
   double backward_slip_m = 0.005;  ///< a stance foot moving back more than this is a slip (m)
   double saturation_ratio = 0.99;  ///< |tau| >= ratio x limit counts as saturated
   int newton_iterations = 8;       ///< per step and contact round
+  /// Before frame 0 the servo targets move from the rest angles to the plan's first frame in
+  /// this time (s, >= 0; smoothstep), all feet down: a plan that starts mid-cycle (feet away
+  /// from rest) does not begin with a jump. Not measured; 0 starts the plan from rest directly.
+  double lead_in_s = 0.0;
 };
 
 /// Per frame of the simulation (frame i at plan time i dt; frame 0 is the start state).
@@ -51,8 +55,9 @@ struct TrackingResult {
   std::string failure;          ///< empty, or why the simulation stopped (frames kept so far)
 };
 
-/// Simulates `plan` from the rest state q0 of `model` with joint_targets_rad[i] (#joints) as the
-/// servo targets for frame i (i = 1 .. plan.frames - 1), at the plan's time step (which must equal
+/// Simulates `plan` from the rest state q0 of `model` (after the lead-in, options.lead_in_s)
+/// with joint_targets_rad[i] (#joints) as the servo targets for frame i (i = 1 .. plan.frames -
+/// 1), at the plan's time step (which must equal
 /// model.timestep_s). `vertex_link` (#skin vertices) is the link each skin vertex follows
 /// (DesignedRobot::skinning): a contact vertex on a foot link whose foot is in stance is
 /// scheduled; any other contact is not. `planned_root_W` (#frames, optional: empty) is the plan's
