@@ -1,0 +1,79 @@
+// solveSpacetime on a small beetle trot: converges, stance soles on the ground, COP inside the
+// support polygon, momentum rows satisfied; a warm start from the solution is fast.
+#include "motion/spacetime/solve_spacetime.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "design/robot_spec.h"
+#include "motion/spacetime/spacetime_feet.h"
+#include "test_gait_plans.h"
+
+namespace skinbot::motion {
+namespace {
+
+struct Case {
+  design::RobotSpec robot;
+  physics::multibody::Model model;
+  GaitPlan plan;
+  std::vector<SpacetimeFoot> feet;
+};
+
+Case beetle(const std::string& gait, int frames) {
+  Case c;
+  c.robot = design::loadRobot(design::dataDir() / "robots" / "beetle" / "robot.toml", false);
+  c.model = design::toMultibodyModel(c.robot);
+  test::TestGait t;
+  t.gait = gait;
+  t.frames = frames;
+  t.timestep_s = 0.02;
+  t.cycle_s = 0.5;
+  c.plan = test::makeTestPlan(c.robot, t);
+  c.feet = feetFromRobot(c.robot, c.plan);
+  return c;
+}
+
+void expectPlanIsFeasible(const Case& c, const SpacetimeResult& r) {
+  ASSERT_EQ(static_cast<int>(r.q.size()), c.plan.frames);
+  for (int i = 0; i < c.plan.frames; ++i) {
+    for (size_t k = 0; k < c.feet.size(); ++k) {
+      if (!c.plan.feet[k].stance[i]) continue;
+      EXPECT_LT(std::abs(r.p_WSole[i][k].z()), 1e-3) << "frame " << i << " foot " << k;
+    }
+    if (i > 0 && i + 1 < c.plan.frames) {
+      // Interior frames carry forces: the COP lies inside the scheduled support polygon.
+      EXPECT_GT(r.cop_margin_m[i], -1e-6) << "frame " << i;
+    }
+  }
+  EXPECT_LT(r.max_root_residual, 1e-6);
+  EXPECT_LT(r.max_constraint_violation, 1e-6);
+}
+
+TEST(SolveSpacetime, BeetleTrotConverges) {
+  const Case c = beetle("trot", 51);  // ~1 s at 0.02 s
+  const SpacetimeResult r =
+      solveSpacetime(c.model, c.plan, c.feet, design::restConfiguration(c.robot));
+  std::cout << "beetle trot 51 frames: " << r.status << ", " << r.iterations << " iterations, "
+            << r.seconds << " s (derivatives " << r.derivative_seconds << " s), objective "
+            << r.objective << ", max violation " << r.max_constraint_violation << "\n";
+  ASSERT_TRUE(r.success) << r.status;
+  expectPlanIsFeasible(c, r);
+  // The torques are not trivially zero: the robot carries its weight.
+  double tau_max = 0;
+  for (const VecX& t : r.joint_torques) tau_max = std::max(tau_max, t.lpNorm<Eigen::Infinity>());
+  EXPECT_GT(tau_max, 0.01);
+
+  // Warm start from the solution: fewer iterations, same plan.
+  const SpacetimeResult again =
+      solveSpacetime(c.model, c.plan, c.feet, design::restConfiguration(c.robot), {}, {}, &r);
+  std::cout << "warm: " << again.status << ", " << again.iterations << " iterations, "
+            << again.seconds << " s\n";
+  ASSERT_TRUE(again.success) << again.status;
+  EXPECT_LT(again.iterations, r.iterations);
+  expectPlanIsFeasible(c, again);
+}
+
+}  // namespace
+}  // namespace skinbot::motion
