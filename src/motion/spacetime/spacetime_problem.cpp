@@ -1,6 +1,7 @@
 #include "motion/spacetime/spacetime_problem.h"
 
 #include <Eigen/Geometry>
+#include <chrono>
 #include <cmath>
 #include <string>
 
@@ -298,6 +299,7 @@ void SpacetimeProblem::hessianStructure(std::vector<int>& rows, std::vector<int>
 bool SpacetimeProblem::hessianValues(const Eigen::Ref<const VecX>& x, bool, double sigma_f,
                                      const Eigen::Ref<const VecX>&, Eigen::Ref<VecX> values) {
   impl_->update(x, false);
+  const auto start = std::chrono::steady_clock::now();
   values.setZero();
   for (size_t g = 0; g < impl_->residual_groups.size(); ++g) {
     const Group& grp = impl_->residual_groups[g];
@@ -306,6 +308,8 @@ bool SpacetimeProblem::hessianValues(const Eigen::Ref<const VecX>& x, bool, doub
     for (Eigen::Index a = 0; a < H.rows(); ++a)
       for (Eigen::Index b = 0; b <= a; ++b) values(grp.hess_index[at++]) += H(a, b);
   }
+  impl_->derivative_s +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return true;
 }
 

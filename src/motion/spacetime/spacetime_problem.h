@@ -149,7 +149,8 @@ class SpacetimeProblem final : public NlpProblem {
   bool hessianValues(const Eigen::Ref<const VecX>& x, bool new_x, double sigma_f,
                      const Eigen::Ref<const VecX>& lambda, Eigen::Ref<VecX> values) override;
 
-  /// Seconds spent in derivative evaluation (AD blocks and assembly) since construction.
+  /// Seconds spent in derivative evaluation (AD blocks, their assembly and the Gauss-Newton
+  /// Hessian) since construction.
   [[nodiscard]] double derivativeSeconds() const;
 
   struct Impl;

@@ -65,13 +65,23 @@ TEST(SolveSpacetime, BeetleTrotConverges) {
   for (const VecX& t : r.joint_torques) tau_max = std::max(tau_max, t.lpNorm<Eigen::Infinity>());
   EXPECT_GT(tau_max, 0.01);
 
-  // Warm start from the solution: fewer iterations, same plan.
+  // The next round (follow term on, targets moved by a smooth 0.02 rad wave in the joints),
+  // warm-started from this solution: converges in fewer iterations than the cold call.
+  SpacetimeInputs next;
+  SpacetimeProblem layout(c.model, c.plan, c.feet, {});
+  const int nx = layout.frameSize();
+  for (int i = 0; i < c.plan.frames; ++i) {
+    VecX target = r.x.segment(layout.frameOffset(i), nx);
+    for (int j = 6; j < nx; ++j) target(j) += 0.02 * std::sin(0.1 * i + j);
+    next.follow.push_back(target);
+  }
   const SpacetimeResult again =
-      solveSpacetime(c.model, c.plan, c.feet, design::restConfiguration(c.robot), {}, {}, &r);
-  std::cout << "warm: " << again.status << ", " << again.iterations << " iterations, "
+      solveSpacetime(c.model, c.plan, c.feet, design::restConfiguration(c.robot), {}, next, &r);
+  std::cout << "warm round: " << again.status << ", " << again.iterations << " iterations, "
             << again.seconds << " s\n";
   ASSERT_TRUE(again.success) << again.status;
   EXPECT_LT(again.iterations, r.iterations);
+  EXPECT_GT(again.iterations, 0);  // the targets moved: there was work to do
   expectPlanIsFeasible(c, again);
 }
 
