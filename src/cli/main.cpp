@@ -34,6 +34,14 @@ int main(int argc, char** argv) {
       ->required();
   sim_cmd->add_option("--out", sim.out_dir, "run directory (default: runs/<scenario name>_sim)");
 
+  pipeline::PlanArgs plan;
+  auto* plan_cmd = app.add_subcommand(
+      "plan", "plan the motion (space-time, kinematic-only baseline), check both in the full "
+              "simulation, write the servo program, Arduino sketch, report and video");
+  plan_cmd->add_option("scenario", plan.scenario, "scenario TOML with a [motion] table")
+      ->required();
+  plan_cmd->add_option("--out", plan.out_dir, "run directory (default: runs/<scenario name>_plan)");
+
   pipeline::DesignArgs design;
   auto* design_cmd = app.add_subcommand(
       "design", "design the skeleton, skin, parts and molds of a robot into a design directory");
@@ -91,6 +99,7 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) return pipeline::runCommand(run);
     if (*sim_cmd) return pipeline::simulateCommand(sim);
+    if (*plan_cmd) return pipeline::planCommand(plan);
     if (*design_cmd) return pipeline::designCommand(design);
     if (*shape_cmd) return pipeline::shapeCommand(shape);
     if (*check_cmd) return pipeline::checkMeshCommand(check);

@@ -20,6 +20,16 @@ struct SimulateArgs {
 /// Simulates the coupled skinned robot and writes frames, skin positions, an MP4 and a report.
 int simulateCommand(const SimulateArgs& args);
 
+struct PlanArgs {
+  std::string scenario;  ///< scenario TOML with a [motion] table
+  std::string out_dir;   ///< empty: runs/<scenario name>_plan
+};
+/// Plans the motion of the scenario (gait synthesis, space-time optimization with the skin as
+/// static mass, the kinematic-only baseline), checks the plan and the baseline in the full
+/// coupled simulation and writes plan CSVs, the servo program, the Arduino sketch, summary.json,
+/// the report and the video of the tracked simulation.
+int planCommand(const PlanArgs& args);
+
 struct DesignArgs {
   std::string robot;              ///< robot.toml, its folder, or a built-in robot name
   std::string out_dir;            ///< design directory; empty: runs/<robot name>_design

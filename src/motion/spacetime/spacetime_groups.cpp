@@ -130,7 +130,7 @@ void SpacetimeProblem::Impl::buildGroups() {
     // Residuals.
     if (interior(i) && !options.kinematic_only && w.torque > 0)
       addR(GroupKind::kTorque, i, n, stencilCols(i));
-    if (interior(i) && w.smooth > 0) {
+    if (interior(i) && w.smoothness > 0) {
       std::vector<int> c = frameCols(i - 1), c0 = frameCols(i), cp = frameCols(i + 1);
       c.insert(c.end(), c0.begin(), c0.end());
       c.insert(c.end(), cp.begin(), cp.end());
@@ -217,7 +217,7 @@ void SpacetimeProblem::Impl::evaluateGroup(const Group& g, const VecX& x, VecX& 
       break;
     }
     case GroupKind::kSmooth: {
-      const double s = std::sqrt(w.smooth);
+      const double s = std::sqrt(w.smoothness);
       value = s * (x.segment(frameOffset(i + 1), nx) - 2.0 * x.segment(frameOffset(i), nx) +
                    x.segment(frameOffset(i - 1), nx));
       for (int j = 0; j < nx; ++j) {

@@ -40,7 +40,7 @@ void validate(const mb::Model& model, const GaitPlan& plan, const std::vector<Sp
   if (!(o.friction > 0 && o.friction <= 2)) throwBadInput(where + "friction must be in (0, 2]");
   if (!(o.max_speed_rad_s > 0)) throwBadInput(where + "max_speed_rad_s must be > 0");
   const SpacetimeWeights& w = o.weights;
-  for (double v : {w.torque, w.smooth, w.com, w.end_effector, w.follow, w.orientation})
+  for (double v : {w.torque, w.smoothness, w.com, w.end_effector, w.follow, w.orientation})
     if (!(v >= 0)) throwBadInput(where + "weights must be >= 0");
   auto frames = [&](size_t s, const char* name) {
     if (s != 0 && static_cast<int>(s) != plan.frames)

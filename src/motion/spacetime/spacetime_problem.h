@@ -47,19 +47,12 @@
 #include "motion/nlp_problem.h"
 #include "motion/spacetime/support_polygon.h"
 #include "physics/multibody/external_forces.h"
+#include "motion/motion_spec.h"
 #include "physics/multibody/model.h"
 
 namespace skinbot::motion {
 
-/// Objective weights (seed paper's space-time weights by default), each >= 0.
-struct SpacetimeWeights {
-  double torque = 1e-2;       ///< a_t (1 / (N·m)^2)
-  double smooth = 0.5;        ///< a_s
-  double com = 1.0;           ///< a_c (1 / m^2)
-  double end_effector = 1.0;  ///< a_e (1 / m^2)
-  double follow = 1.0;        ///< a_f (used only with follow targets)
-  double orientation = 10.0;  ///< a_o
-};
+/// Objective weights: motion::SpacetimeWeights (motion_spec.h, [planner.spacetime_weights]).
 
 /// One foot of the problem: where its sole is and how big.
 struct SpacetimeFoot {

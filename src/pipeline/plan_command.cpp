@@ -1,0 +1,264 @@
+// skinbot plan: from a motion wish to a plan checked in the full simulation (issue "Motion
+// stage, part 1"). Stages:
+//   gait       motion::synthesizeGait: footfall, sole, COM and heading targets per frame
+//   robot      buildSkinnedRobot at [simulation] skin_vertices (the one route: design, then
+//              the coupled model); the skeleton for planning gets the skin as static mass
+//   spacetime  motion::solveSpacetime (Ipopt, skeleton only, skin as static link mass)
+//   baseline   motion::planKinematicOnly (kinematic terms only, no dynamics, no skin)
+//   servo      the servo program (50 Hz, speed- and range-limited) and the Arduino sketch,
+//              written from the same angles the check uses
+//   check      motion::trackPlan for the plan and the baseline: servo targets, torque
+//              saturation, skin and ground contact
+//   outputs    plan/ CSVs, summary.json, report.pdf, video/plan_simulation.mp4
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "core/build_config.h"
+#include "core/error.h"
+#include "core/log.h"
+#include "core/timer.h"
+#include "io/atomic_file.h"
+#include "motion/arduino_sketch.h"
+#include "motion/baseline/kinematic_plan.h"
+#include "motion/gait_synthesis.h"
+#include "motion/servo_program.h"
+#include "motion/spacetime/solve_spacetime.h"
+#include "motion/spacetime/spacetime_feet.h"
+#include "motion/track_plan.h"
+#include "pipeline/commands.h"
+#include "pipeline/plan_outputs.h"
+#include "pipeline/plan_report.h"
+#include "pipeline/robot_summary.h"
+#include "pipeline/scenario.h"
+#include "pipeline/simulation_outputs.h"
+#include "pipeline/skinned_robot.h"
+#include "pipeline/step_recorder.h"
+
+namespace skinbot::pipeline {
+namespace fs = std::filesystem;
+namespace cp = physics::coupling;
+using nlohmann::json;
+
+namespace {
+
+SkinnedRobotOptions simulationOptions(const Scenario& sc) {
+  const SimulationWish& w = sc.simulation;
+  SkinnedRobotOptions so;
+  so.skin_vertices = w.skin_vertices;
+  so.physics.youngs_modulus_pa = w.youngs_modulus_pa;
+  so.physics.friction_mu = w.friction_mu;
+  so.physics.timestep_s = sc.motion.timestep_s;
+  so.physics.kp_nm_per_rad = w.kp_nm_per_rad;
+  so.physics.kd_nms_per_rad = w.kd_nms_per_rad;
+  so.physics.rayleigh_alpha_per_s = w.skin_damping_per_s;
+  return so;
+}
+
+/// Joint angles (#frames by #joints) of a space-time result.
+std::vector<VecX> jointAngles(const motion::SpacetimeResult& r, int nj) {
+  std::vector<VecX> a;
+  a.reserve(r.q.size());
+  for (const auto& q : r.q) a.push_back(q.tail(nj));
+  return a;
+}
+
+/// The servo targets the check uses: the servo program's commanded angles (50 Hz frames,
+/// speed- and range-limited) interpolated to the plan's frames; passive joints keep the plan's.
+std::vector<VecX> servoTargets(const motion::ServoProgram& prog, const std::vector<VecX>& plan,
+                               double dt) {
+  std::vector<VecX> out = plan;
+  const int frames = prog.frames();
+  if (frames == 0) return out;
+  for (size_t i = 0; i < out.size(); ++i) {
+    const double t = static_cast<double>(i) * dt;
+    const double u = (t - prog.time_s.front()) * prog.frame_rate_hz;
+    const int k = std::clamp(static_cast<int>(std::floor(u)), 0, frames - 1);
+    const int k1 = std::min(k + 1, frames - 1);
+    const double a = std::clamp(u - k, 0.0, 1.0);
+    for (int s = 0; s < prog.numServos(); ++s) {
+      const int j = prog.servos[static_cast<size_t>(s)].link - 1;
+      const double deg = (1 - a) * prog.angle_deg(k, s) + a * prog.angle_deg(k1, s);
+      out[i][j] = deg * M_PI / 180.0;
+    }
+  }
+  return out;
+}
+
+std::vector<Vec3> rootPath(const motion::SpacetimeResult& r) {
+  std::vector<Vec3> p;
+  for (const auto& q : r.q) p.push_back(q.head<3>());
+  return p;
+}
+
+}  // namespace
+
+int planCommand(const PlanArgs& args) {
+  StageTimes times;
+  const double t_start = nowSeconds();
+  const Scenario sc = loadScenario(args.scenario);
+  const design::RobotSpec robot = design::loadRobot(sc.robot_file);
+  motion::GaitPlan gait;
+  {
+    ScopedStage st(times, "gait");
+    gait = motion::synthesizeGait(sc.motion, robot);
+  }
+  const fs::path out =
+      args.out_dir.empty() ? fs::path("runs") / (sc.name + "_plan") : fs::path(args.out_dir);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throwIo("cannot create run directory '" + out.string() + "': " + ec.message());
+  log::setFileSink((out / "log.txt").string());
+  log::info("plan '" + sc.name + "': robot '" + robot.name + "', gait " + gait.gait + ", " +
+            std::to_string(gait.frames) + " frames of " + std::to_string(gait.timestep_s) + " s");
+
+  SkinnedRobot sr = [&] {
+    ScopedStage st(times, "robot");
+    return buildSkinnedRobot(robot, simulationOptions(sc));
+  }();
+  const design::RobotSpec& designed = sr.design.robot;
+  const int nj = sr.model.skeleton.numJoints();
+  const std::vector<motion::SpacetimeFoot> feet = motion::feetFromDesign(sr.design, gait);
+
+  // ---- space-time: skeleton with the skin as static link mass (first round) ----
+  physics::multibody::Model with_skin = design::toMultibodyModel(designed);
+  with_skin.gravity_W = Vec3(0, 0, -9.81);
+  motion::addSkinMass(with_skin, sr.q0, sr.design.shell.tets, sr.design.skinning,
+                      designed.skin.density_kg_m3);
+  motion::SpacetimeSolveOptions so;
+  so.problem.weights = sc.planner.spacetime;
+  so.problem.friction = sc.simulation.friction_mu;
+  so.problem.max_speed_rad_s = designed.motor.max_speed_rad_s;
+  motion::SpacetimeResult plan;
+  {
+    ScopedStage st(times, "spacetime");
+    plan = motion::solveSpacetime(with_skin, gait, feet, sr.q0, so);
+  }
+  log::info("space-time: " + plan.status + ", " + std::to_string(plan.iterations) +
+            " iterations, " + std::to_string(plan.seconds) + " s, max violation " +
+            std::to_string(plan.max_constraint_violation));
+
+  // ---- kinematic-only baseline: no dynamics, no skin ----
+  physics::multibody::Model bare = design::toMultibodyModel(designed);
+  bare.gravity_W = Vec3(0, 0, -9.81);
+  motion::KinematicPlanOptions ko;
+  ko.weights = sc.planner.spacetime;
+  ko.max_speed_rad_s = designed.motor.max_speed_rad_s;
+  motion::SpacetimeResult baseline;
+  {
+    ScopedStage st(times, "baseline");
+    baseline = motion::planKinematicOnly(bare, gait, feet, sr.q0, ko);
+  }
+
+  // ---- servo programs (the angles the check drives) ----
+  std::vector<double> t_frames(static_cast<size_t>(gait.frames));
+  for (int i = 0; i < gait.frames; ++i) t_frames[static_cast<size_t>(i)] = i * gait.timestep_s;
+  motion::ServoProgramOptions po;
+  po.periodic = gait.periodic;
+  const std::vector<VecX> plan_angles = jointAngles(plan, nj);
+  const std::vector<VecX> base_angles = jointAngles(baseline, nj);
+  motion::ServoProgram program, base_program;
+  json sketch = json::object();
+  {
+    ScopedStage st(times, "servo_program");
+    program = motion::makeServoProgram(designed, t_frames, plan_angles, po);
+    base_program = motion::makeServoProgram(designed, t_frames, base_angles, po);
+    motion::writeServoProgramCsv(out / "servo" / "servo_program.csv", program);
+    motion::writeServoProgramJson(out / "servo" / "servo_program.json", program);
+    try {
+      motion::writeArduinoSketch(out / "servo" / (robot.name + "_gait") / (robot.name + "_gait.ino"),
+                                 program);
+      sketch = {{"path", "servo/" + robot.name + "_gait/" + robot.name + "_gait.ino"},
+                {"table_bytes", motion::servoTableBytes(program)}};
+    } catch (const Error& e) {
+      sketch = {{"error", e.what()}};
+      log::warn(std::string("no Arduino sketch: ") + e.what());
+    }
+  }
+
+  // ---- the check in the full simulation ----
+  motion::TrackingOptions to;
+  to.newton_iterations = sc.simulation.newton_iterations;
+  to.lead_in_s = 0.3;
+  SimulationRecord rec;
+  startRecord(rec, designed);
+  const int every =
+      std::max(1, static_cast<int>(std::lround(1.0 / (sc.output.fps * gait.timestep_s))));
+  physics::multibody::Data mbd(sr.model.skeleton);
+  const motion::TrackingObserver snap = [&](int i, cp::CoupledData& data,
+                                            const cp::StepMeasures& m) {
+    if (sc.output.video && (i % every == 0 || i + 1 == gait.frames))
+      recordSnapshot(rec, i * gait.timestep_s, sr.model, data, mbd, designed,
+                     sr.design.shell.surface_vertices, m);
+  };
+  motion::TrackingResult sim, bsim;
+  {
+    ScopedStage st(times, "check_plan");
+    sim = motion::trackPlan(sr.model, sr.q0, sr.design.skinning, gait,
+                            servoTargets(program, plan_angles, gait.timestep_s), rootPath(plan),
+                            to, snap);
+  }
+  {
+    ScopedStage st(times, "check_baseline");
+    bsim = motion::trackPlan(sr.model, sr.q0, sr.design.skinning, gait,
+                             servoTargets(base_program, base_angles, gait.timestep_s),
+                             rootPath(baseline), to);
+  }
+
+  // ---- outputs ----
+  io::writeFileAtomic(out / "plan" / "plan.csv", planCsv(plan, gait, designed));
+  io::writeFileAtomic(out / "plan" / "baseline_plan.csv", planCsv(baseline, gait, designed));
+  io::writeFileAtomic(out / "plan" / "simulation.csv", trackingCsv(sim, designed));
+  io::writeFileAtomic(out / "plan" / "baseline_simulation.csv", trackingCsv(bsim, designed));
+  json summary;
+  summary["skinbot_version"] = build::kVersion;
+  summary["scenario"] = sc.name;
+  summary["robot"] = robot.name;
+  summary["gait"] = gait.gait;
+  summary["frames"] = gait.frames;
+  summary["timestep_s"] = gait.timestep_s;
+  summary["speed_asked_m_s"] = gait.speed_m_s;
+  summary["skin_vertices"] = sr.model.skin.numVertices();
+  summary["youngs_modulus_pa"] =
+      sc.simulation.youngs_modulus_pa.value_or(designed.skin.youngs_modulus_pa);
+  summary["skin_mass_kg"] = sr.model.skin.total_mass_kg;
+  summary["weight_kg"] = sr.model.skeleton.totalMass() + sr.model.skin.total_mass_kg;
+  summary["spacetime_s"] = plan.seconds;
+  summary["spacetime_iterations"] = plan.iterations;
+  summary["spacetime_status"] = plan.status;
+  summary["max_constraint_violation"] = plan.max_constraint_violation;
+  summary["plan"] = planFigures(plan, gait, designed);
+  summary["simulation"] = trackingFigures(sim, designed);
+  summary["baseline_plan"] = planFigures(baseline, gait, designed);
+  summary["baseline"] = trackingFigures(bsim, designed);
+  summary["servo_program"] = {{"csv", "servo/servo_program.csv"},
+                              {"json", "servo/servo_program.json"},
+                              {"frames", program.frames()},
+                              {"limited_frames", program.limitedFrames()},
+                              {"clamped_frames", program.clampedFrames()},
+                              {"arduino_sketch", sketch}};
+  summary["design_warnings"] = sr.design.warnings;
+  summary["per_frame_optimization_s"] = nullptr;  // frame-by-frame QPCC: motion part 2
+  if (sc.output.video && !rec.frames.empty()) {
+    ScopedStage st(times, "video");
+    summary["gl_renderer"] =
+        writeSimulationVideo(out / "video" / "plan_simulation.mp4", rec,
+                             sr.design.shell.outer_faces, stressRangePa(rec),
+                             9.81 * summary["weight_kg"].get<double>(), sc.output);
+  }
+  if (sc.output.report) {
+    ScopedStage st(times, "report");
+    writePlanReport(out, summary, planPlots(plan, baseline, sim, bsim, gait, designed), rec,
+                    sr.design.shell.outer_faces, designed, sc);
+  }
+  json timings = stageTimesJson(times);
+  timings["total"] = std::round((nowSeconds() - t_start) * 1000.0) / 1000.0;
+  summary["timings_s"] = timings;
+  io::writeFileAtomic(out / "summary.json", summary.dump(2) + "\n");
+  log::setFileSink("");
+  std::printf("%s\n", fs::absolute(out).lexically_normal().string().c_str());
+  return 0;
+}
+
+}  // namespace skinbot::pipeline
