@@ -53,13 +53,50 @@ TEST(PdfTemplate, FillsValuesSectionsAndInvertedSections) {
             "# beetle\n"
             "joints: 12\n"
             "weight: not yet computed\n"
-            "- a = 3.9\n"
+            "- a = 3.90\n"
             "- b = 0\n");
 }
 
-TEST(PdfTemplate, NumbersUseTheShortestExactForm) {
-  const json d = {{"a", 11.87}, {"b", 0.1}, {"c", 14152}, {"d", -1.96}, {"e", 1e-7}};
-  EXPECT_EQ(renderTemplate("{{a}} {{b}} {{c}} {{d}} {{e}}", d), "11.87 0.1 14152 -1.96 1e-07");
+TEST(PdfTemplate, FloatsShowThreeSignificantDigitsIntegersInFull) {
+  const json d = {{"a", 11.87},    {"b", 0.1},    {"c", 14152},
+                  {"d", -1.96},    {"e", 1e-7},   {"f", 0.0014240974939359224},
+                  {"g", 14152.25}, {"h", 1234567}};
+  EXPECT_EQ(renderTemplate("{{a}} {{b}} {{c}} {{d}} {{e}} {{f}} {{g}} {{h}}", d),
+            "11.9 0.100 14152 -1.96 1.00 × 10⁻⁷ 0.00142 14152 1234567");
+}
+
+TEST(PdfTemplate, KeysWithAUnitAlsoGiveTheQuantityWithItsUnit) {
+  const json d = {{"volume_m3", 0.0014240974939359224},
+                  {"angle_deg", 11.064922052856234},
+                  {"thickness_m", 0.004},
+                  {"gap_mm", 1.5},
+                  {"modulus_pa", 5e5},
+                  {"screws_kg", 0.0021},
+                  {"density_kg_m3", 1100.0},
+                  {"size_m", json::array({0.281, 1e-17, -0.114})},
+                  {"torque_limit_nm", 1.96},
+                  {"count", 3}};
+  EXPECT_EQ(
+      renderTemplate("{{volume}}|{{angle}}|{{thickness}}|{{gap}}|{{modulus}}|{{screws}}|"
+                     "{{density}}|{{size}}|{{torque_limit}}|{{count}}",
+                     d),
+      "0.00142 m³|11.1°|4.00 mm|1.50 mm|500 kPa|2.10 g|1100 kg/m³|281, 0, -114 mm|1.96 N·m|3");
+  // The key itself stays the bare number, for tables with the unit in the header.
+  EXPECT_EQ(renderTemplate("{{volume_m3}} {{angle_deg}} {{screws_kg}}", d), "0.00142 11.1 0.00210");
+}
+
+TEST(PdfTemplate, DerivedQuantityNamesNeverHideDataOrGuess) {
+  // An existing key wins; two keys giving one name give none; null, NaN, strings and
+  // mixed arrays give none, so inverted sections still say what is missing.
+  const json d = {{"mass_kg", 2.0},     {"mass", "given"},
+                  {"weight_kg", 3.9},   {"weight_n", 38.3},
+                  {"drift_m", nullptr}, {"noise_m", std::nan("")},
+                  {"label_m", "text"},  {"mixed_m", json::array({0.1, "x"})}};
+  EXPECT_EQ(renderTemplate("{{mass}}|{{weight}}|{{weight_kg}}|{{weight_n}}|"
+                           "{{^drift}}no drift{{/drift}}|{{^noise}}no noise{{/noise}}|"
+                           "{{^label}}no label{{/label}}|{{^mixed}}no mixed{{/mixed}}",
+                           d),
+            "given||3.90|38.3|no drift|no noise|no label|no mixed");
 }
 
 TEST(PdfTemplate, HasFlagsForArrays) {
@@ -174,7 +211,7 @@ TEST(PdfTemplate, DesignReportSaysNotYetComputedAndNeverFakesNumbers) {
                                     {"torque_limit_nm", 1.96}}})},
       {"missing_stages", json::array({{{"stage", "video"}, {"sentence", "No MP4 yet."}}})}};
   const std::string o2 = renderTemplate(designTemplate(), full, "design_report.mustache");
-  EXPECT_TRUE(has(o2, "| beetle | 12 | 14152 | 140 | 3.9 | 3.2 |\n")) << o2;
+  EXPECT_TRUE(has(o2, "| beetle | 12 | 14152 | 140 | 3.90 | 3.20 |\n")) << o2;
   EXPECT_TRUE(has(o2, "![Front](renders/front.png){width=0.32}")) << o2;
   EXPECT_TRUE(has(o2, "| FL knee | y | -70 | 70 | MG995R | 1.96 |")) << o2;
   EXPECT_TRUE(has(o2, "- **video**: No MP4 yet.")) << o2;

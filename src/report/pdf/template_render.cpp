@@ -1,37 +1,74 @@
 #include "report/pdf/template_render.h"
 
-#include <charconv>
 #include <cmath>
+#include <map>
 #include <mustache.hpp>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <regex>
+#include <vector>
 
 #include "core/error.h"
+#include "report/format_quantity.h"
 
 namespace skinbot::report {
 namespace mst = kainjow::mustache;
 namespace {
 
 constexpr char kMark = '\x1F';  // brackets the template line number appended to each line
+constexpr int kDigits = 3;      // significant digits of every float a template shows
 
 std::string numberText(const nlohmann::json& j) {
   if (j.is_number_integer())
     return j.is_number_unsigned() ? std::to_string(j.get<std::uint64_t>())
                                   : std::to_string(j.get<std::int64_t>());
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, j.get<double>());
-  return std::string(buf, r.ptr);
+  // Floats to kDigits significant digits, as the quantities with units, so that a figure
+  // reads the same in a table (unit in the header) and in the text; never
+  // 0.0014240974939359224.
+  return formatSignificant(j.get<double>(), kDigits);
+}
+
+/// The quantity text of `v` under `key` ("3.90 kg" for weight_kg = 3.9; "281, 190, 114 mm"
+/// for an array body_size_m), or "" when the key names no unit or `v` is not a finite
+/// number or an array of them.
+std::string quantityText(std::string_view key, const nlohmann::json& v) {
+  const std::optional<KeyUnit> ku = unitFromKey(key);
+  if (!ku) return "";
+  std::vector<double> values;
+  auto add = [&](const nlohmann::json& x) {
+    if (!x.is_number() || !std::isfinite(x.get<double>())) return false;
+    values.push_back(ku->factor * x.get<double>());
+    return true;
+  };
+  if (v.is_array()) {
+    if (v.empty()) return "";
+    for (const auto& x : v)
+      if (!add(x)) return "";
+  } else if (!add(v)) {
+    return "";
+  }
+  return formatQuantities(values, ku->unit, ", ", kDigits);
 }
 
 mst::data toMustache(const nlohmann::json& j) {
   switch (j.type()) {
     case nlohmann::json::value_t::object: {
       mst::data d(mst::data::type::object);
+      // Quantity names two keys would give ("weight" from weight_kg and weight_n) are left
+      // out: a template names such a quantity by its key with the unit.
+      std::map<std::string, int> quantity_names;
+      for (auto it = j.begin(); it != j.end(); ++it)
+        if (const auto ku = unitFromKey(it.key())) ++quantity_names[std::string(ku->name)];
       for (auto it = j.begin(); it != j.end(); ++it) {
         d.set(it.key(), toMustache(it.value()));
         // "has_<key>" for arrays, so a template can show a table header only once.
         if (it.value().is_array() && !j.contains("has_" + it.key()))
           d.set("has_" + it.key(), mst::data(!it.value().empty()));
+        // The quantity with its unit under the key without the unit suffix.
+        if (const std::string q = quantityText(it.key(), it.value()); !q.empty()) {
+          const std::string name(unitFromKey(it.key())->name);
+          if (!j.contains(name) && quantity_names[name] == 1) d.set(name, mst::data(q));
+        }
       }
       return d;
     }

@@ -19,8 +19,10 @@ struct MarkupLine {
 /// lines, each tagged with its template line so that later errors (a missing image, an
 /// unknown plot) can name the line the user has to edit.
 ///
-/// Data mapping: objects and arrays as in mustache; strings as they are; integers in
-/// decimal; other numbers in the shortest form that reads back the same (3.9, 11.87);
+/// Data mapping: objects and arrays as in mustache; strings as they are; integers and whole
+/// floats in decimal (14152); other numbers to 4 significant digits without trailing zeros
+/// (3.9, 11.06, 0.001424, 1.5 × 10⁻⁷: a safety net; callers format the numbers they show with
+/// report/format_quantity.h and pass strings);
 /// true/false as booleans; null and NaN as false, so an inverted section
 /// ({{^weight_kg}}not yet computed{{/weight_kg}}) renders for missing data. A number 0 is
 /// data and renders. For every array member "xs" of an object a boolean "has_xs" (true when
