@@ -17,7 +17,7 @@ PACKAGES=(
   libtomlplusplus-dev libcli11-dev libkainjow-mustache-dev nlohmann-json3-dev
   libmujoco-dev libqhull-dev libexpat1-dev
   libbullet-dev
-  ffmpeg poppler-utils
+  ffmpeg poppler-utils qpdf
 )
 
 missing=()

@@ -14,6 +14,7 @@
 #include "report/image.h"
 #include "report/pdf/pdf_writer.h"
 #include "report/plot/line_plot_png.h"
+#include "support/pdf_tools.h"
 
 namespace fs = std::filesystem;
 using namespace skinbot;
@@ -217,5 +218,6 @@ TEST(PdfDesignReport, RendersTheTemplateWithFakeData) {
   ASSERT_TRUE(std::regex_search(text, m, kOf)) << text;
   EXPECT_GE(std::stoi(m[1].str()), 3);
   EXPECT_LT(fs::file_size(out), 600u * 1024) << "images or fonts bloat the PDF";
+  test::expectCleanPdf(out);  // qpdf --check passes, poppler renders without a warning
   if (!keep) fs::remove_all(dir);
 }

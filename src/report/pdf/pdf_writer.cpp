@@ -14,6 +14,7 @@
 #include "io/atomic_file.h"
 #include "report/image.h"
 #include "report/pdf/haru_canvas.h"
+#include "report/pdf/haru_to_unicode.h"
 #include "report/pdf/page_layout.h"
 #include "report/pdf/template_render.h"
 
@@ -88,8 +89,8 @@ class PdfDocument {
     throwIo(msg);
   }
 
-  /// The font (UTF-8 encoded, embedded) for `f`, loaded on first use so unused fonts are
-  /// not embedded.
+  /// The font (UTF-8 encoded, embedded, with a valid ToUnicode CMap) for `f`, loaded on
+  /// first use so unused fonts are not embedded.
   HPDF_Font font(PdfFont f) {
     HPDF_Font& slot = fonts_[static_cast<int>(f)];
     if (slot) return slot;
@@ -102,6 +103,8 @@ class PdfDocument {
     check(std::string("loading font '") + path + "'");
     slot = HPDF_GetFont(doc_, name, "UTF-8");
     check(std::string("selecting font '") + path + "'");
+    fixUtf8ToUnicode(slot);  // libharu's own ToUnicode CMap is invalid (poppler warns)
+    check(std::string("writing the ToUnicode CMap of font '") + path + "'");
     return slot;
   }
 
