@@ -137,3 +137,43 @@ TEST(PdfPageLayout, AHeadingNeverEndsAPage) {
     EXPECT_TRUE(found);
   }
 }
+
+TEST(PdfPageLayout, ATablePageBreakNeverLeavesALoneRow) {
+  // Tables of every length from 2 to 70 rows after paragraphs of every length: wherever a
+  // table breaks, at least two of its rows are on each side of the break.
+  const ByteMeasure m;
+  PageStyle st;
+  int breaks = 0;
+  for (int intro = 0; intro < 12; ++intro)
+    for (int n = 2; n <= 70; n += 3) {
+      std::vector<MarkupLine> lines;
+      auto add = [&](const std::string& s) {
+        lines.push_back({s, static_cast<int>(lines.size()) + 1});
+      };
+      add("# Widows");
+      for (int p = 0; p < 3 * intro; ++p) {
+        add("A paragraph of words that fills a few lines of the page before the table starts.");
+        add("");
+      }
+      add("| item | value |");
+      add("|---|--:|");
+      for (int r = 0; r < n; ++r)
+        add("| row" + std::to_string(r) + " | " + std::to_string(r) + " |");
+      const std::vector<LaidOutPage> pages =
+          layoutPages(parseMarkup(lines, "widows"), {}, {}, m, st);
+      std::vector<int> rows_per_page;
+      for (const LaidOutPage& p : pages) {
+        int k = 0;
+        for (const PageOp& op : p.ops)
+          if (const auto* t = std::get_if<TextOp>(&op); t && t->text.rfind("row", 0) == 0) ++k;
+        if (k > 0) rows_per_page.push_back(k);
+      }
+      int total = 0;
+      for (int k : rows_per_page) total += k;
+      ASSERT_EQ(total, n) << "intro " << intro << ", rows " << n;
+      if (rows_per_page.size() > 1) ++breaks;
+      for (int k : rows_per_page)
+        EXPECT_GE(k, 2) << "intro " << intro << ", rows " << n << ": a lone row on a page";
+    }
+  EXPECT_GT(breaks, 20) << "the sweep must break tables";
+}

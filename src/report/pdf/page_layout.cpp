@@ -299,21 +299,31 @@ class Layouter {
       caption_lines =
           wrap("**Table " + std::to_string(tables_) + ".** " + t.caption, cap_face, width_);
     }
-    const double first_row = rows.empty() ? 0.0 : rows[0].h;
+    // No lone row at a page break: the first two rows start the table together and the
+    // last one does not go over alone.
+    constexpr size_t kKeep = 2;
+    double first_rows = 0.0;
+    for (size_t i = 0; i < std::min(kKeep, rows.size()); ++i) first_rows += rows[i].h;
     ensure(static_cast<double>(caption_lines.size()) * clh + (caption_lines.empty() ? 0 : 3) +
-           header.h + first_row + 2);
+           header.h + first_rows + 2);
     for (const TextLine& L : caption_lines) {
       emitLine(L, left_, y_, cap_face, clh);
       y_ += clh;
     }
     if (!caption_lines.empty()) y_ += 3;
     drawHeader();
+    size_t on_page = 0;  // body rows drawn on the current page
     for (size_t i = 0; i < rows.size(); ++i) {
-      if (y_ + rows[i].h > bottom_ + 0.01) {
+      const bool overflows = y_ + rows[i].h > bottom_ + 0.01;
+      const bool last_would_go_alone = i + 2 == rows.size() && on_page >= kKeep &&
+                                       y_ + rows[i].h + rows[i + 1].h > bottom_ + 0.01;
+      if (overflows || last_would_go_alone) {
         rule(0.5);
         newPage();
         drawHeader();
+        on_page = 0;
       }
+      ++on_page;
       drawRow(rows[i], body_face, i % 2 == 1 ? std::optional<Rgb>(kZebra) : std::nullopt, false);
     }
     rule(0.9);

@@ -45,10 +45,13 @@ std::vector<TextLine> wrapInline(std::string_view markup, bool bold, double size
                                  const TextMeasure& measure) {
   auto w = [&](std::string_view s, PdfFont f) { return measure.width(s, f, size); };
   std::vector<InlineWord> ws = inlineWords(markup, bold, size, measure);
-  // Words wider than a line are cut between characters.
+  // Words wider than a line are cut between characters. Widths compare with a slack: a table
+  // column sized to a word's width plus padding gives back max_w = (w + pad) - pad, which
+  // rounding can make a hair less than w ("skeletal_line" cut into "skeletal_lin" + "e").
+  constexpr double kSlack = 1e-6;  // points
   std::vector<InlineWord> fitted;
   for (InlineWord& wd : ws) {
-    if (wd.w <= max_w) {
+    if (wd.w <= max_w + kSlack) {
       fitted.push_back(std::move(wd));
       continue;
     }
@@ -58,7 +61,7 @@ std::vector<TextLine> wrapInline(std::string_view markup, bool bold, double size
       const size_t n =
           std::min(utf8Len(static_cast<unsigned char>(wd.text[i])), wd.text.size() - i);
       const std::string next = piece + wd.text.substr(i, n);
-      if (!piece.empty() && w(next, wd.font) > max_w) {
+      if (!piece.empty() && w(next, wd.font) > max_w + kSlack) {
         fitted.push_back({piece, wd.font, w(piece, wd.font), first && wd.space_before, !first});
         first = false;
         piece = wd.text.substr(i, n);
@@ -77,9 +80,9 @@ std::vector<TextLine> wrapInline(std::string_view markup, bool bold, double size
     double gw = fitted[i].w;
     while (j < fitted.size() && !fitted[j].space_before && !fitted[j].cut_before)
       gw += fitted[j++].w;
-    if (gw > max_w) j = i + 1;  // a glued group wider than a line breaks between its words
+    if (gw > max_w + kSlack) j = i + 1;  // a glued group wider than a line breaks between its words
     const double space = w(" ", fitted[i].font);
-    if (!lines.back().runs.empty() && x + space + gw > max_w + 1e-6) {
+    if (!lines.back().runs.empty() && x + space + gw > max_w + kSlack) {
       lines.emplace_back();
       x = 0.0;
     }
