@@ -9,16 +9,17 @@
 #include "core/log.h"
 #include "design/fabrication/skin_fabrication_writer.h"
 #include "design/parts/fabrication_parts.h"
+#include "design/skin_cross_section.h"
 #include "io/atomic_file.h"
 #include "io/mesh_io.h"
 #include "io/msh_writer.h"
 #include "io/urdf_writer.h"
 #include "io/vtk_writer.h"
-#include "design/skin_cross_section.h"
 #include "mesh/mesh_check.h"
 #include "pipeline/robot_summary.h"
 #include "report/cross_section_image.h"
 #include "report/design_scenes.h"
+#include "report/format_quantity.h"
 #include "report/image.h"
 #include "report/pdf/pdf_writer.h"
 #include "report/plot/line_plot.h"
@@ -36,14 +37,11 @@ double rnd(double x, int digits) {
   return std::round(x * f) / f;
 }
 
-std::string fmt(double v, int prec) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
-}
-
-std::string vec(const Vec3& p, int prec = 3) {
-  return fmt(p.x(), prec) + ", " + fmt(p.y(), prec) + ", " + fmt(p.z(), prec);
+/// A position in the world frame to the millimetre: "-89, 164, 8 mm" (coordinates keep
+/// fixed decimals: a symmetric robot's y of 1e-17 m reads 0).
+std::string positionMm(const Vec3& p_W) {
+  return report::formatFixed(1e3 * p_W.x(), 0) + ", " + report::formatFixed(1e3 * p_W.y(), 0) +
+         ", " + report::formatFixed(1e3 * p_W.z(), 0) + " mm";
 }
 
 int totalDihedrals(const design::SkinShellQuality& q) {
@@ -223,100 +221,125 @@ json writeDesignFiles(const design::DesignedRobot& d, const fs::path& out) {
   return files;
 }
 
-DesignReportSection renderDesignSection(const design::DesignedRobot& d, const json& summary,
-                                        const fs::path& out_dir) {
-  const design::RobotSpec& r = d.robot;
-  report::render::RenderOptions ro;
-  ro.width = 1280;
-  ro.height = 720;
-  report::render::Renderer renderer(ro);
-  const double aspect = static_cast<double>(ro.width) / ro.height;
-  auto render = [&](const report::render::Scene& scene, const std::string& name,
-                    std::optional<report::render::Camera> cam = std::nullopt) {
+namespace {
+
+/// Renders the design figures into out_dir/renders/NAME.png at 1280 x 720 and returns the
+/// path relative to out_dir (the report's base directory).
+class FigureRenderer {
+ public:
+  explicit FigureRenderer(const fs::path& out_dir)
+      : out_dir_(out_dir), renderer_([] {
+          report::render::RenderOptions ro;
+          ro.width = 1280;
+          ro.height = 720;
+          return ro;
+        }()) {}
+
+  [[nodiscard]] double aspect() const { return 1280.0 / 720.0; }
+
+  /// `scene` seen from `cam`, or from the perspective preset framing it.
+  std::string operator()(const report::render::Scene& scene, const std::string& name,
+                         std::optional<report::render::Camera> cam = std::nullopt) {
     const auto c = cam ? *cam
                        : report::render::cameraPreset(report::render::CameraPreset::kPerspective,
-                                                      report::render::sceneBounds(scene), aspect);
+                                                      report::render::sceneBounds(scene), aspect());
     const std::string rel = "renders/" + name + ".png";
-    report::writePng(out_dir / rel, renderer.render(scene, c));
+    report::writePng(out_dir_ / rel, renderer_.render(scene, c));
     return rel;
-  };
-  const auto body = std::make_shared<const TriMesh>(r.body_mesh);
-  const auto skin = std::make_shared<const TriMesh>(d.outer_surface);
+  }
 
-  json dd;
-  dd["warnings"] = d.warnings;
-  dd["has_warnings"] = !d.warnings.empty();
-  // Intake and skeletal line.
-  if (r.body.intake) {
-    const auto& in = *r.body.intake;
-    dd["intake"] = {{"source", in.source},
-                    {"input_vertices", in.input_vertices},
-                    {"input_faces", in.input_faces},
-                    {"seconds", rnd(in.seconds, 2)},
-                    {"placement", r.body.placement_text},
-                    {"lines", in.lines()}};
+ private:
+  fs::path out_dir_;
+  report::render::Renderer renderer_;
+};
+
+json intakeData(const design::RobotSpec& r) {
+  const auto& in = *r.body.intake;
+  return {{"source", in.source},
+          {"input_vertices", in.input_vertices},
+          {"input_faces", in.input_faces},
+          {"time_s", in.seconds},
+          {"placement", r.body.placement_text},
+          {"lines", in.lines()}};
+}
+
+json skeletalLineData(const design::DesignedRobot& d, const json& summary,
+                      const std::shared_ptr<const TriMesh>& body,
+                      const std::shared_ptr<const TriMesh>& skin, FigureRenderer& render) {
+  const design::RobotSpec& r = d.robot;
+  json s = summary["skeletal_line"];
+  std::string names;
+  for (const auto& b : s["branches"]) names += (names.empty() ? "" : ", ") + b.get<std::string>();
+  s["branch_count"] = s["branches"].size();
+  s["branch_names"] = names;
+  s["embedded"] = r.embedding.has_value();
+  if (r.embedding && !r.embedding->notes.empty()) {
+    s["embedding_notes"] = r.embedding->notes;
+    s["has_embedding_notes"] = true;
   }
-  if (d.skeletal_line) {
-    json s = summary["skeletal_line"];
-    std::string names;
-    for (const auto& b : s["branches"]) names += (names.empty() ? "" : ", ") + b.get<std::string>();
-    s["branch_count"] = s["branches"].size();
-    s["branch_names"] = names;
-    s["embedded"] = r.embedding.has_value();
-    if (r.embedding && !r.embedding->notes.empty()) {
-      s["embedding_notes"] = r.embedding->notes;
-      s["has_embedding_notes"] = true;
-    }
-    s["image"] = render(report::skeletalLineScene(r, body, *d.skeletal_line), "skeletal_line");
-    s["fit_image"] = render(report::partsScene(d, skin), "skeleton_in_skin");
-    dd["skeletal_line"] = s;
+  s["image"] = render(report::skeletalLineScene(r, body, *d.skeletal_line), "skeletal_line");
+  s["fit_image"] = render(report::partsScene(d, skin), "skeleton_in_skin");
+  return s;
+}
+
+/// The clearance sentence and table, in mm in both (one unit for one quantity).
+json clearanceData(const design::ClearanceReport& cl) {
+  json c;
+  c["min_mm"] = 1e3 * cl.min_clearance_m;
+  c["required_mm"] = 1e3 * cl.required_m;
+  c["ok"] = cl.ok();
+  if (cl.worst_part >= 0) {
+    const auto& w = cl.parts[static_cast<size_t>(cl.worst_part)];
+    c["part"] = w.name;
+    c["where"] = positionMm(w.p_W);
   }
-  {
-    json c;
-    c["min_mm"] = rnd(1e3 * d.clearance.min_clearance_m, 2);
-    c["required_mm"] = rnd(1e3 * d.clearance.required_m, 2);
-    c["ok"] = d.clearance.ok();
-    if (d.clearance.worst_part >= 0) {
-      const auto& w = d.clearance.parts[static_cast<size_t>(d.clearance.worst_part)];
-      c["part"] = w.name;
-      c["where"] = vec(w.p_W);
-    }
-    // Parts sorted from the tightest, at most 12 rows.
-    std::vector<design::ClearanceReport::PartClearance> ps = d.clearance.parts;
-    std::stable_sort(ps.begin(), ps.end(), [](const auto& a, const auto& b) {
-      return a.min_clearance_m < b.min_clearance_m;
-    });
-    json rows = json::array();
-    for (size_t i = 0; i < ps.size() && i < 12; ++i)
-      rows.push_back({{"name", ps[i].name},
-                      {"link", ps[i].link},
-                      {"min_mm", rnd(1e3 * ps[i].min_clearance_m, 2)}});
-    c["parts"] = rows;
-    dd["clearance"] = c;
-  }
-  const auto& q = d.shell.quality;
-  dd["skin"] = {{"thickness_mm", rnd(1e3 * r.skin.thickness_m, 1)},
-                {"foot_thickness_mm", rnd(1e3 * r.skin.foot_thickness_m, 1)},
-                {"tets", d.shell.tets.numTets()},
-                {"vertices", d.shell.tets.numVertices()},
-                {"target_vertices", r.skin.tet_mesh_vertices},
-                {"min_dihedral_deg", rnd(q.min_dihedral_deg, 1)},
-                {"inverted", q.inverted_final},
-                {"volume_cm3", rnd(q.volume_m3 * 1e6, 1)},
-                {"mass_kg", rnd(q.mass_kg, 3)},
-                {"density_kg_m3", r.skin.density_kg_m3}};
+  // Parts sorted from the tightest, at most 12 rows.
+  std::vector<design::ClearanceReport::PartClearance> ps = cl.parts;
+  std::stable_sort(ps.begin(), ps.end(), [](const auto& a, const auto& b) {
+    return a.min_clearance_m < b.min_clearance_m;
+  });
+  json rows = json::array();
+  for (size_t i = 0; i < ps.size() && i < 12; ++i)
+    rows.push_back(
+        {{"name", ps[i].name}, {"link", ps[i].link}, {"min_mm", 1e3 * ps[i].min_clearance_m}});
+  c["parts"] = rows;
+  return c;
+}
+
+/// Quantities go to the template in SI under keys that carry the unit; the template shows
+/// them with their units ({{thickness}} -> "4.00 mm", see report_templates/README.md).
+/// Figures that summary.json also holds are taken from it, so that each reads the same
+/// wherever the report shows it.
+json skinData(const design::DesignedRobot& d, const json& summary) {
+  const design::RobotSpec& r = d.robot;
+  return {{"thickness_m", r.skin.thickness_m},
+          {"foot_thickness_m", r.skin.foot_thickness_m},
+          {"tets", d.shell.tets.numTets()},
+          {"vertices", d.shell.tets.numVertices()},
+          {"target_vertices", r.skin.tet_mesh_vertices},
+          {"min_dihedral_deg", summary["min_dihedral_deg"]},
+          {"inverted", d.shell.quality.inverted_final},
+          {"volume_m3", summary["skin_volume_m3"]},
+          {"mass_kg", summary["skin_mass_kg"]},
+          {"density_kg_m3", r.skin.density_kg_m3}};
+}
+
+json foldingTable(const design::DesignedRobot& d) {
   json folds = json::array();
   for (const auto& f : d.folding.joints)
     folds.push_back({{"joint", f.joint},
                      {"teeth", f.grooves_cut},
-                     {"depth_mm", rnd(1e3 * f.max_depth_m, 1)},
-                     {"width_mm", rnd(1e3 * f.geometry.spec.tooth_width_m, 1)},
-                     {"area_added_cm2", rnd(1e4 * f.area_added_m2, 1)},
-                     {"min_thickness_mm", rnd(1e3 * f.min_thickness_m, 1)}});
-  dd["folding_table"] = folds;
+                     {"depth_mm", 1e3 * f.max_depth_m},
+                     {"width_mm", 1e3 * f.geometry.spec.tooth_width_m},
+                     {"area_added_cm2", 1e4 * f.area_added_m2},
+                     {"min_thickness_mm", 1e3 * f.min_thickness_m}});
+  return folds;
+}
 
-  // Cross-sections: across the torso, along the first front-left leg joint, and through
-  // the first folding region.
+/// Cross-sections drawn into out_dir/renders: across the torso, along the first front-left
+/// leg joint, and through the first folding region. Returns {path, caption} per image.
+json crossSections(const design::DesignedRobot& d, const fs::path& out_dir) {
+  const design::RobotSpec& r = d.robot;
   json cuts = json::array();
   auto addCut = [&](const std::string& name, const Vec3& p, const Vec3& n, const std::string& cap) {
     const design::CrossSection cs = design::crossSection(d.shell, p, n);
@@ -329,8 +352,8 @@ DesignReportSection renderDesignSection(const design::DesignedRobot& d, const js
     cuts.push_back({{"path", rel}, {"caption", cap}});
   };
   addCut("torso", r.links[0].midW(), Vec3::UnitX(),
-         "Skin cross-section across the torso (plane x = " + fmt(r.links[0].midW().x(), 3) +
-             " m), coloured by shell thickness.");
+         "Skin cross-section across the torso (plane x = " +
+             report::formatFixed(r.links[0].midW().x(), 3) + " m), coloured by shell thickness.");
   for (const auto& l : r.links)
     if (l.kind == "leg" && l.leg == "front_left" && l.leg_link_index == 1) {
       addCut("front_left_leg", l.p_WJ, l.axis_W,
@@ -344,57 +367,63 @@ DesignReportSection renderDesignSection(const design::DesignedRobot& d, const js
            "Cross-section through the folding region of " + d.folding.joints[0].joint +
                " perpendicular to the joint axis: the gear-teeth grooves.");
   }
-  dd["cross_sections"] = cuts;
+  return cuts;
+}
 
-  dd["glue"] = {{"count", static_cast<int>(d.glue.vertices.size())},
-                {"links", static_cast<int>(std::count_if(d.glue.count_per_link.begin(),
-                                                         d.glue.count_per_link.end(),
-                                                         [](int c) { return c > 0; }))},
-                {"sole_patches", static_cast<int>(d.soles.size())},
-                {"sole_vertices",
-                 [&] {
-                   int n = 0;
-                   for (const auto& s : d.soles) n += static_cast<int>(s.vertices.size());
-                   return n;
-                 }()},
-                {"image", render(report::glueScene(d, skin), "glue_vertices")},
-                {"soles_image", [&] {
-                   const auto sc = report::solesScene(d, skin);
-                   return render(sc, "sole_patches",
-                                 report::bottomCamera(report::render::sceneBounds(sc), aspect));
-                 }()}};
+json glueData(const design::DesignedRobot& d, const std::shared_ptr<const TriMesh>& skin,
+              FigureRenderer& render) {
+  int sole_vertices = 0;
+  for (const auto& s : d.soles) sole_vertices += static_cast<int>(s.vertices.size());
+  const auto soles = report::solesScene(d, skin);
+  const auto bottom = report::bottomCamera(report::render::sceneBounds(soles), render.aspect());
+  return {{"count", static_cast<int>(d.glue.vertices.size())},
+          {"links", static_cast<int>(std::count_if(d.glue.count_per_link.begin(),
+                                                   d.glue.count_per_link.end(),
+                                                   [](int c) { return c > 0; }))},
+          {"sole_patches", static_cast<int>(d.soles.size())},
+          {"sole_vertices", sole_vertices},
+          {"image", render(report::glueScene(d, skin), "glue_vertices")},
+          {"soles_image", render(soles, "sole_patches", bottom)}};
+}
+
+/// Per-link mass table rows from summary.json's link_mass_properties (COM to the mm).
+json massTable(const json& summary) {
   json mass = json::array();
   for (const auto& l : summary["link_mass_properties"])
     mass.push_back({{"link", l["name"]},
-                    {"mass_kg", rnd(l["mass_kg"].get<double>(), 3)},
-                    {"printed_kg", rnd(l["printed_kg"].get<double>(), 3)},
-                    {"servos_kg", rnd(l["servos_kg"].get<double>(), 3)},
-                    {"bracing_kg", rnd(l["bracing_kg"].get<double>(), 3)},
-                    {"screws_kg", rnd(l["screws_kg"].get<double>(), 4)},
-                    {"com", fmt(l["com_W_m"][0].get<double>(), 3) + ", " +
-                                fmt(l["com_W_m"][1].get<double>(), 3) + ", " +
-                                fmt(l["com_W_m"][2].get<double>(), 3)}});
-  dd["mass_table"] = mass;
-  dd["skeleton_mass_kg"] = rnd(d.skeleton_mass_kg, 3);
-  dd["skin_mass_kg"] = rnd(d.skin_mass_kg, 3);
-  dd["payload_kg"] = rnd(d.payload_kg, 3);
-  dd["weight_kg"] = rnd(d.weight_kg, 3);
+                    {"mass_kg", l["mass_kg"]},
+                    {"printed_kg", l["printed_kg"]},
+                    {"servos_kg", l["servos_kg"]},
+                    {"bracing_kg", l["bracing_kg"]},
+                    {"screws_kg", l["screws_kg"]},
+                    {"com", report::formatFixed(l["com_W_m"][0].get<double>(), 3) + ", " +
+                                report::formatFixed(l["com_W_m"][1].get<double>(), 3) + ", " +
+                                report::formatFixed(l["com_W_m"][2].get<double>(), 3)}});
+  return mass;
+}
+
+/// Bill of materials: the design's rows, then one per skin piece.
+json bomRows(const design::DesignedRobot& d) {
   json bom = json::array();
   for (const auto& b : d.bom.rows)
     bom.push_back({{"item", b.item},
                    {"quantity", b.quantity},
                    {"material", b.material},
-                   {"volume_cm3", rnd(b.unit_volume_m3 * 1e6, 1)},
-                   {"unit_mass_kg", rnd(b.unit_mass_kg, 4)},
+                   {"volume_cm3", b.unit_volume_m3 * 1e6},
+                   {"unit_mass_kg", b.unit_mass_kg},
                    {"notes", b.notes}});
   for (const auto& p : d.pieces)
     bom.push_back({{"item", "skin piece " + p.name},
                    {"quantity", 1},
                    {"material", "silicone rubber"},
-                   {"volume_cm3", rnd(p.mass_kg / r.skin.density_kg_m3 * 1e6, 1)},
-                   {"unit_mass_kg", rnd(p.mass_kg, 4)},
+                   {"volume_cm3", p.mass_kg / d.robot.skin.density_kg_m3 * 1e6},
+                   {"unit_mass_kg", p.mass_kg},
                    {"notes", "injection molded"}});
-  dd["bom"] = bom;
+  return bom;
+}
+
+/// Skin pieces with their mold block size (mm, walls included) and files.
+json pieceRows(const design::DesignedRobot& d) {
   json pieces = json::array();
   for (size_t i = 0; i < d.pieces.size(); ++i) {
     const auto& p = d.pieces[i];
@@ -404,18 +433,43 @@ DesignReportSection renderDesignSection(const design::DesignedRobot& d, const js
       if (os.numVertices() > 0) {
         const Vec3 ext = os.V.colwise().maxCoeff() - os.V.colwise().minCoeff();
         const double wall = 2 * design::fabrication::SkinMoldOptions{}.wall_m;
-        block = fmt(1e3 * ext.x() + 1e3 * wall, 0) + " x " + fmt(1e3 * ext.y() + 1e3 * wall, 0) +
-                " x " + fmt(1e3 * ext.z() + 1e3 * wall, 0);
+        block = report::formatFixed(1e3 * (ext.x() + wall), 0) + " × " +
+                report::formatFixed(1e3 * (ext.y() + wall), 0) + " × " +
+                report::formatFixed(1e3 * (ext.z() + wall), 0);
       }
     }
     pieces.push_back({{"name", p.name},
                       {"tets", static_cast<int>(p.tets.size())},
-                      {"volume_cm3", rnd(p.mass_kg / r.skin.density_kg_m3 * 1e6, 1)},
-                      {"mass_kg", rnd(p.mass_kg, 3)},
+                      {"volume_cm3", p.mass_kg / d.robot.skin.density_kg_m3 * 1e6},
+                      {"mass_kg", p.mass_kg},
                       {"block_mm", block},
                       {"files", "skin_" + p.name + ".stl, mold_" + p.name + "_*.stl"}});
   }
-  dd["pieces"] = pieces;
+  return pieces;
+}
+
+}  // namespace
+
+DesignReportSection renderDesignSection(const design::DesignedRobot& d, const json& summary,
+                                        const fs::path& out_dir) {
+  FigureRenderer render(out_dir);
+  const auto body = std::make_shared<const TriMesh>(d.robot.body_mesh);
+  const auto skin = std::make_shared<const TriMesh>(d.outer_surface);
+  json dd;
+  dd["warnings"] = d.warnings;
+  dd["has_warnings"] = !d.warnings.empty();
+  if (d.robot.body.intake) dd["intake"] = intakeData(d.robot);
+  if (d.skeletal_line) dd["skeletal_line"] = skeletalLineData(d, summary, body, skin, render);
+  dd["clearance"] = clearanceData(d.clearance);
+  dd["skin"] = skinData(d, summary);
+  dd["folding_table"] = foldingTable(d);
+  dd["cross_sections"] = crossSections(d, out_dir);
+  dd["glue"] = glueData(d, skin, render);
+  dd["mass_table"] = massTable(summary);
+  for (const char* k : {"skeleton_mass_kg", "skin_mass_kg", "payload_kg", "weight_kg"})
+    dd[k] = summary[k];
+  dd["bom"] = bomRows(d);
+  dd["pieces"] = pieceRows(d);
   dd["piece_count"] = static_cast<int>(d.pieces.size());
   dd["files"] = summary["files"];
   dd["has_files"] = summary.contains("files") && !summary["files"].empty();
@@ -426,6 +480,13 @@ DesignReportSection renderDesignSection(const design::DesignedRobot& d, const js
   out.data = dd;
   out.tet_quality = tetQualityPlot(d.shell.quality);
   return out;
+}
+
+json stageTimesTable(const StageTimes& times) {
+  json rows = json::array();
+  for (const auto& [k, v] : times.all())
+    rows.push_back({{"stage", k}, {"seconds", report::formatFixed(v, 2)}});
+  return rows;
 }
 
 report::LinePlot tetQualityPlot(const design::SkinShellQuality& q) {
@@ -461,15 +522,12 @@ void writeDesignReport(const design::DesignedRobot& d, const json& summary, cons
   json data = summary;
   data["date"] = reportDate();
   data["design"] = dd;
-  data["cover_image"] = dd.contains("skeletal_line") ? dd["skeletal_line"]["fit_image"]
-                                                     : dd["fit_image"];
+  data["cover_image"] =
+      dd.contains("skeletal_line") ? dd["skeletal_line"]["fit_image"] : dd["fit_image"];
   data["run_dir"] = fs::absolute(out_dir).lexically_normal().string();
   data["joint_table"] = jointTable(r);
   data["link_table"] = linkTable(r);
-  json stage_times = json::array();
-  for (const auto& [k, v] : times.all())
-    stage_times.push_back({{"stage", k}, {"seconds", rnd(v, 2)}});
-  data["stage_times"] = stage_times;
+  data["stage_times"] = stageTimesTable(times);
   json mass_rows = json::array();
   for (const auto& [key, label] : std::vector<std::pair<std::string, std::string>>{
            {"printed_parts", "printed parts (resin)"},

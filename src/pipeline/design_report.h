@@ -30,6 +30,11 @@ DesignReportSection renderDesignSection(const design::DesignedRobot& d,
 /// Histogram of the skin's dihedral angles (share per 10 degrees).
 report::LinePlot tetQualityPlot(const design::SkinShellQuality& q);
 
+/// The report's "Run time" table ({stage, seconds} rows, the template's stage_times) in the
+/// order the stages ran, the seconds as text to 10 ms ("2.36", "0.00"): a column of
+/// stage times reads best with fixed decimals.
+nlohmann::json stageTimesTable(const StageTimes& times);
+
 /// Writes the design's files into `out`: robot/ (URDF with the parts' masses, body and skin
 /// STL, skin VTK and MSH), parts/ (link and bracing STLs, bom.csv), skin/ (pieces and molds).
 /// Returns the file list ({path, what}) for summary.json.

@@ -8,11 +8,14 @@
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli/cli_util.h"
+#include "report/format_quantity.h"
+#include "support/pdf_tools.h"
 
 namespace fs = std::filesystem;
 
@@ -165,4 +168,15 @@ TEST(DesignCli, BeetleDesignKeepsClearanceGluesEveryLinkAndWritesClosedParts) {
   for (const char* f : {"report.pdf", "robot/skin.vtk", "robot/skin.msh", "robot/beetle.urdf",
                         "parts/bom.csv", "renders/skeletal_line.png", "renders/glue_vertices.png"})
     EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
+  // The report opens without warnings in poppler and passes qpdf --check; its numbers are
+  // rounded (no 0.0014240974939359224 m³) and one quantity reads the same everywhere.
+  skinbot::test::expectCleanPdf(d / "out" / "report.pdf");
+  const std::string text = skinbot::test::pdfText(d / "out" / "report.pdf");
+  std::smatch long_number;
+  EXPECT_FALSE(std::regex_search(text, long_number, std::regex(R"([0-9]\.[0-9]{7,})")))
+      << long_number.str();
+  const std::string volume = skinbot::report::formatQuantity(s["skin_volume_m3"].get<double>(), "m³");
+  size_t volumes = 0;
+  for (size_t at = 0; (at = text.find(volume, at)) != std::string::npos; ++at) ++volumes;
+  EXPECT_EQ(volumes, 2u) << volume << ": the skin volume in Body and mass and in Skin";
 }
