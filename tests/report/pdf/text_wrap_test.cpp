@@ -22,7 +22,7 @@ class FixedWidth final : public TextMeasure {
 
 }  // namespace
 
-TEST(TextWrap, AWordExactlyAsWideAsTheLineIsNotCutByRounding) {
+TEST(PdfTextWrap, AWordExactlyAsWideAsTheLineIsNotCutByRounding) {
   // A table column is the widest word plus padding; the cell's line width is that column
   // less the padding, which rounding can leave a hair below the word's width.
   const std::string word = "skeletal_line";
@@ -41,7 +41,7 @@ TEST(TextWrap, AWordExactlyAsWideAsTheLineIsNotCutByRounding) {
   EXPECT_GT(rounding_cases, 0) << "the sweep must contain widths where rounding bites";
 }
 
-TEST(TextWrap, LongWordsAreStillCutAndLinesStillBreak) {
+TEST(PdfTextWrap, LongWordsAreStillCutAndLinesStillBreak) {
   const FixedWidth m(5.0);
   // 13 characters = 65 points on a 40-point line: cut after 8 characters.
   const std::vector<TextLine> cut = wrapInline("skeletal_line", false, 9.0, 40.0, m);
