@@ -251,10 +251,7 @@ int runCommand(const RunArgs& args) {
     data["missing_stages"] = stages_missing;
     data["cover_image"] = "renders/perspective.png";
     data["run_dir"] = fs::absolute(out).lexically_normal().string();
-    json stage_times = json::array();
-    for (const auto& [k, v] : times.all())
-      stage_times.push_back({{"stage", k}, {"seconds", std::round(v * 100.0) / 100.0}});
-    data["stage_times"] = stage_times;
+    data["stage_times"] = stageTimesTable(times);
     json mass_rows = json::array();
     const std::pair<const char*, const char*> parts[] = {
         {"printed_parts", "printed parts (resin)"},

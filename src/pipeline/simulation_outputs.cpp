@@ -8,6 +8,7 @@
 
 #include "io/atomic_file.h"
 #include "pipeline/simulation_scene.h"
+#include "report/format_quantity.h"
 #include "report/pdf/pdf_writer.h"
 #include "report/plot/line_plot.h"
 #include "report/render/renderer.h"
@@ -121,25 +122,16 @@ std::map<std::string, report::LinePlot> simulationPlots(const SimulationRecord& 
 void writeSimulationReport(const fs::path& out, const SimulationRecord& rec, const json& summary,
                            const design::RobotSpec& robot, const std::string& description,
                            double weight_n, double stress_hi) {
-  json data = summary;
-  // Four significant digits are plenty on paper (summary.json keeps full precision).
-  for (auto& [k, v] : data.items())
-    if (v.is_number_float()) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.4g", v.get<double>());
-      v = std::stod(buf);
-    }
-  char limit[32];
-  std::snprintf(limit, sizeof limit, "%.3g", robot.motor.torque_limit_nm);
-  char range[64];
-  std::snprintf(range, sizeof range, "0 to %.3g kPa", stress_hi / 1e3);
+  json data = summary;  // the template prints numbers to 3 significant digits with units
+  const std::string limit = report::formatQuantity(robot.motor.torque_limit_nm, "N·m");
+  const std::string range = "0 to " + report::formatQuantity(stress_hi, "Pa");
   data["date"] = "";
   data["description"] = description;
   data["duration_s"] = rec.t_s.empty() ? 0.0 : rec.t_s.back();
   data["stress_range"] = range;
   data["plots"] = json::array(
       {{{"name", "torques"},
-        {"caption", std::string("Joint torques with the ±") + limit + " N·m motor limits."}},
+        {"caption", "Joint torques with the ±" + limit + " motor limits."}},
        {{"name", "contact"}, {"caption", "Total ground normal force against the robot's weight."}},
        {{"name", "energy"},
         {"caption", "Total mechanical energy (backward Euler on the skin dissipates)."}},
