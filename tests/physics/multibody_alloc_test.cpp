@@ -1,17 +1,13 @@
-// No multibody algorithm allocates heap memory once its Data is built.
-//
-// The test executable interposes malloc (forwarding to glibc's __libc_malloc) and counts calls
-// made by this thread while a counting scope is open. Eigen's dynamic matrices and operator new
-// both end in malloc. The counter is the one piece of global state here; it is thread-local and
-// only active inside the scope, so other tests in this executable are unaffected.
+// No multibody algorithm allocates heap memory once its Data is built (allocations counted by
+// the interposed allocator of malloc_counter.h).
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstddef>
 #include <random>
 #include <vector>
 
 #include "multibody_test_models.h"
+#include "physics/malloc_counter.h"
 #include "physics/multibody/bias_forces.h"
 #include "physics/multibody/center_of_mass.h"
 #include "physics/multibody/data.h"
@@ -26,56 +22,10 @@
 #include "physics/multibody/momentum.h"
 #include "physics/multibody/semi_implicit_step.h"
 
-extern "C" void* __libc_malloc(std::size_t size);
-
-namespace {
-thread_local bool t_counting = false;
-thread_local long t_mallocs = 0;
-}  // namespace
-
-extern "C" void* malloc(std::size_t size) {
-  if (t_counting) ++t_mallocs;
-  return __libc_malloc(size);
-}
-
-namespace {
-
-struct CountMallocs {
-  CountMallocs() {
-    t_mallocs = 0;
-    t_counting = true;
-  }
-  ~CountMallocs() { t_counting = false; }
-  [[nodiscard]] long count() const { return t_mallocs; }
-};
-
-}  // namespace
-
 using namespace skinbot;
 using namespace skinbot::physics::multibody;
 using namespace skinbot::multibody_test;
-
-TEST(MultibodyAlloc, CounterSeesAllocationsHereAndInsideLibskinbot) {
-  std::mt19937 rng(401);
-  const Model m = makeChain(rng, 3, true);
-  long here = 0, in_library = 0;
-  {
-    CountMallocs c;
-    VecX x = VecX::Zero(100);
-    std::vector<int> v(10);
-    here = c.count();
-    EXPECT_GT(x.size() + static_cast<long>(v.size()), 0);
-  }
-  {
-    CountMallocs c;
-    const Data d(m);  // sized inside libskinbot.so
-    in_library = c.count();
-    EXPECT_EQ(d.nv, m.nv());
-  }
-  EXPECT_GE(here, 2)
-      << "malloc interposition is not active: the no-allocation test would be vacuous";
-  EXPECT_GE(in_library, 10) << "allocations inside libskinbot are not seen";
-}
+using skinbot::test::CountAllocations;
 
 TEST(MultibodyAlloc, AlgorithmsDoNotAllocateAfterDataConstruction) {
   std::mt19937 rng(400);
@@ -92,7 +42,7 @@ TEST(MultibodyAlloc, AlgorithmsDoNotAllocateAfterDataConstruction) {
     VecX q_next(m.nq()), v_next(m.nv()), dv(m.nv()), tau_ext(m.nv());
     MatX J(6, m.nv());
     double sink = 0;
-    CountMallocs c;
+    CountAllocations c;
     forwardKinematics(m, d, q);
     forwardKinematics(m, d, q, v);
     linkJacobian(m, d, 7, Vec3(0.1, 0.2, 0.3), J);
