@@ -98,6 +98,11 @@ void massTimes(const FemModel& model, const Eigen::Ref<const VecX>& u, Eigen::Re
 
 double kineticEnergy(const FemModel& model, const Eigen::Ref<const VecX>& v) {
   VecX Mv(v.size());
+  return kineticEnergy(model, v, Mv);
+}
+
+double kineticEnergy(const FemModel& model, const Eigen::Ref<const VecX>& v, VecX& Mv) {
+  if (Mv.size() != v.size()) Mv.resize(v.size());
   massTimes(model, v, Mv);
   return 0.5 * v.dot(Mv);
 }

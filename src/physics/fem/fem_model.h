@@ -79,6 +79,9 @@ struct FemModel {
 void massTimes(const FemModel& model, const Eigen::Ref<const VecX>& u, Eigen::Ref<VecX> out);
 /// Kinetic energy v^T M v / 2 (J).
 [[nodiscard]] double kineticEnergy(const FemModel& model, const Eigen::Ref<const VecX>& v);
+/// Same, with M v written into `Mv` (3 #V; resized only if its size differs): no allocation.
+[[nodiscard]] double kineticEnergy(const FemModel& model, const Eigen::Ref<const VecX>& v,
+                                   VecX& Mv);
 /// Linear momentum sum_i (M v)_i (kg m/s, world).
 [[nodiscard]] Vec3 linearMomentum(const FemModel& model, const Eigen::Ref<const VecX>& v);
 /// Angular momentum about the world origin sum_i x_i x (M v)_i (kg m^2/s, world).
