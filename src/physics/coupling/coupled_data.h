@@ -1,6 +1,8 @@
 #pragma once
 /// CoupledData: the state of a skinned robot (skeleton q, v; skin x, v; glue forces; contact
-/// active set) and every workspace of the coupled step, sized once for one CoupledModel.
+/// active set) and every workspace of the coupled step, sized once for one CoupledModel so that
+/// coupledStep allocates nothing after its first step (coupled_step_alloc_test).
+#include <Eigen/Cholesky>  // Eigen::LDLT held by the step workspace (no Dense, no Geometry)
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <vector>
@@ -43,6 +45,48 @@ struct CoupledStepReport {
   double collision_s = 0;
 };
 
+/// How each joint is driven in the current contact round of a step (per joint, nj entries).
+/// Starts from the Actuation; a servo or imposed joint whose torque exceeds its motor limit
+/// becomes kTorque at the limit for the step's remaining rounds.
+struct JointSetup {
+  std::vector<JointDrive> drive;  ///< per joint
+  VecX torque_nm;                 ///< kTorque joints: applied torque, clamped to the limit (N·m)
+  VecX target_step_rad;           ///< kServo / kImposed joints: target - q_j at the start (rad)
+};
+
+/// Per-step buffers of coupledStep and its stages (coupled_step.cpp, coupled_system.cpp,
+/// coupled_newton.cpp, contact_rounds.cpp), sized by the CoupledData constructor. Sizes:
+/// nq, nv skeleton; nx = 3 #V skin dofs; ng = #glue; nj joints; nc = #contact candidates.
+struct CoupledStepWorkspace {
+  // ---- start of the step (restored when a step fails) ----
+  VecX q_start;     ///< nq
+  VecX v_start;     ///< nv
+  VecX x_start;     ///< nx (m, world)
+  VecX xd_start;    ///< nx (m/s, world)
+  VecX base_force;  ///< nx: gravity plus Actuation::skin_force_n (N, world)
+  JointSetup joints;
+  std::vector<Vec2> slide_dir;  ///< nc: unit slip direction (x, y) of sliding candidates
+  // ---- Newton system (assembleNewtonSystem) ----
+  MatX Hs;       ///< nv x nv: skeleton Hessian of Phi (incl. servo springs and capsule terms)
+  MatX PG;       ///< 3 ng x nv: H_GG Jg (the glue rows of P before they are zeroed)
+  VecX gG;       ///< 3 ng: skin gradient at the glue dofs (= glue force on the skin, N)
+  VecX gF;       ///< nx: skin gradient with constrained dofs zeroed (N)
+  VecX skel_r;   ///< nv: w - dt v (skeleton potential)
+  VecX skel_Mr;  ///< nv: M (w - dt v)
+  VecX q_trial;  ///< nq: q (+) w at which the glue dofs are set
+  // ---- Newton direction (Schur complement on the skeleton) ----
+  MatX Sc;                  ///< nv x nv: S - P^T Hff^-1 P
+  VecX schur_rhs;           ///< nv
+  Eigen::LDLT<MatX> schur;  ///< factorization of Sc
+  VecX dyg;                 ///< 3 ng: glue-dof motion Jg dw (m)
+  VecX nv_tmp;              ///< nv: product temporary (keeps Eigen's evaluation order)
+  // ---- commit ----
+  VecX q_next;      ///< nq
+  VecX v_next;      ///< nv
+  VecX xd_next;     ///< nx
+  VecX glue_exact;  ///< 3 ng: R(q+) r + t(q+) (m)
+};
+
 struct CoupledData {
   /// Rest state: skeleton at `q0` with zero velocity, skin at its rest positions (which must be
   /// the positions at q0: the glue points p_LP are computed for them by the caller).
@@ -76,6 +120,7 @@ struct CoupledData {
   linalg::SparseCholesky factor;
   VecX grad, y, y_trial, w, w_trial, dw, dy, z, g_w;
   MatX P, Y, S;
+  CoupledStepWorkspace ws;  ///< per-step buffers of coupledStep
 };
 
 }  // namespace skinbot::physics::coupling

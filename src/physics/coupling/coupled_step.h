@@ -22,6 +22,7 @@
 /// x_n instead of x_hat (the predictor may have crossed a sheet), and the factorization is
 /// re-analyzed when the candidate set (the Hessian's pattern) changes between steps.
 #include "core/types.h"
+#include "physics/coupling/condense_frame.h"  // condenseFrame, CondensedFrame, ContactGroup
 #include "physics/coupling/coupled_data.h"
 #include "physics/coupling/coupled_model.h"
 #include "physics/fem/fem_data.h"
@@ -36,56 +37,19 @@ struct Actuation {
   VecX skin_force_n;  ///< 3 #V external forces on skin vertices (N, world); empty = none
 };
 
-/// Advances data by model.timestep_s. Throws Error(kBadInput) on size mismatches and
-/// Error(kNumerical) (the state is left unchanged) when the step produces non-finite values or
-/// inverts a skin tetrahedron that the line search cannot avoid.
+/// Advances data by model.timestep_s: a short driver over named stages (coupled_stages.h):
+/// predict, then the contact rounds (each a Newton solve with line search on Phi, torque
+/// saturation and stick / slide / break labelling), then commit and report.
+/// Allocation: after the first step, none outside CHOLMOD (which allocates inside its numeric
+/// factorization and solves; coupled_step_alloc_test), except with self-collision (the per-step
+/// broad phase and the extended Hessian pattern), with skin-bracing capsules (the penalty's
+/// Jacobian temporaries), on skins with >= 2048 tets (ElasticEnergy starts its second thread per
+/// evaluation), for the debug line of a Newton solve past 25 iterations, and on error paths.
+/// Throws Error(kBadInput) on size mismatches and Error(kNumerical) (the state is left
+/// unchanged) when the step produces non-finite values or inverts a skin tetrahedron that the
+/// line search cannot avoid.
 CoupledStepReport coupledStep(const CoupledModel& model, CoupledData& data, const Actuation& act,
                               const fem::NewtonOptions& newton = {});
-
-/// One frame condensed for the motion optimizer (DESIGN.md "Condensation", seed paper eq. 10):
-/// the step linearized at the current state (one Newton iteration from the predictor, every
-/// joint torque-driven, no contact constraints) as affine functions of the joint torques tau
-/// (nj, N·m) and the forces f on the contact vertices (3 #contact, N, world):
-///   dq     = dq0  + DQ_tau tau  + DQ_f f     (nv: tangent step, q+ = q (+) dq)
-///   x_sel  = x0   + X_tau tau   + X_f f      (3 #selected: positions at the end of the step, m)
-///   lambda = l0   + L_tau tau   + L_f f      (3 #glue: glue force on the skin, N)
-/// Built with one factorization of the free-skin matrix and one multi-column solve with
-/// nv + 3 #contact right-hand sides (the glue is eliminated, so no 3 #glue-column solve).
-///
-/// Friction pyramid (DESIGN.md: F = n F_n + D F_t, four tangent directions): f is in world
-/// axes; a pyramid QP substitutes f_k = pyramid_basis * [F_t (4); F_n] per contact variable
-/// (DQ_f * blockdiag(pyramid_basis) etc.), with F_t, F_n >= 0 and sum F_t <= mu F_n. The
-/// coupled step itself keeps the exact Coulomb cone.
-struct CondensedFrame {
-  VecX dq0, x0, l0;
-  MatX DQ_tau, DQ_f, X_tau, X_f, L_tau, L_f;
-  /// Columns: the tangent directions d1..d4 = +x, +y, -x, -y and the normal n = +z (ground).
-  Eigen::Matrix<double, 3, 5> pyramid_basis =
-      (Eigen::Matrix<double, 3, 5>() << 1, 0, -1, 0, 0, 0, 1, 0, -1, 0, 0, 0, 0, 0, 1).finished();
-  double assembly_s = 0, factorization_s = 0, solve_s = 0, total_s = 0;
-};
-
-/// Condenses the next step of `data` (state unchanged). contact_vertices and selected_vertices
-/// are skin vertex indices (glue vertices may be selected, not contact). One force variable
-/// (3 entries) per contact vertex ("per-vertex").
-CondensedFrame condenseFrame(const CoupledModel& model, CoupledData& data,
-                             const std::vector<int>& contact_vertices,
-                             const std::vector<int>& selected_vertices);
-
-/// Contact vertices sharing one force variable f (3, N, world): vertex i carries weights[i] f.
-/// E.g. a sole patch (DESIGN.md: 5 per foot) with lumped-mass or area weights summing to 1.
-struct ContactGroup {
-  std::vector<int> vertices;    ///< skin vertices, not glued
-  std::vector<double> weights;  ///< one per vertex; empty = uniform 1 / #vertices
-};
-
-/// As above with one force variable per group ("per-patch": 3 #groups columns in the solve
-/// instead of 3 #contact vertices). DQ_f, X_f, L_f have 3 #groups columns. The per-vertex form
-/// is the special case of singleton groups with weight 1. Skin rows are computed only for the
-/// selected vertices and the neighbours of glue dofs.
-CondensedFrame condenseFrame(const CoupledModel& model, CoupledData& data,
-                             const std::vector<ContactGroup>& contact_groups,
-                             const std::vector<int>& selected_vertices);
 
 /// Total mechanical energy (J): skeleton kinetic + gravity, skin kinetic + elastic + gravity.
 double totalEnergy(const CoupledModel& model, CoupledData& data);

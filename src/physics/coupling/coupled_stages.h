@@ -1,0 +1,105 @@
+#pragma once
+/// The named stages of coupledStep (coupled_step.h), shared with condenseFrame. Internal to
+/// physics/coupling: callers use coupledStep / condenseFrame. Every stage works in the buffers
+/// of CoupledData (coupled_data.h) and allocates nothing once they are sized, except on error
+/// paths (messages) and where noted.
+///
+///   coupledStep = checkActuation -> saveStartState -> predict -> runContactRounds -> commit
+///                 -> reportStep
+///   predict           (coupled_step.cpp)    skeleton M, h, glue Jacobian at q; joint drives;
+///                                           the skin's backward-Euler terms; collision
+///                                           candidates; initial active set; initial iterate
+///   runContactRounds  (contact_rounds.cpp)  per round: constraints of the active set, the
+///                                           Newton solve, torque saturation, contact labelling
+///                                           (stick / slide / break)
+///   solveRound        (coupled_newton.cpp)  Newton on Phi with a backtracking line search
+///   assembleNewtonSystem (coupled_system.cpp) Phi, gradient, Hessian, glue elimination
+///   commit, reportStep (coupled_step.cpp)   q+, v+, x+, forces, torques; report figures
+#include <string>
+
+#include "core/types.h"
+#include "physics/coupling/coupled_data.h"
+#include "physics/coupling/coupled_model.h"
+#include "physics/fem/fem_data.h"
+
+namespace skinbot::physics::coupling::stages {
+
+/// Sizes and references of one step (cheap to build; no allocation).
+struct StepContext {
+  const CoupledModel& m;
+  CoupledData& d;
+  double dt;  ///< model.timestep_s (s)
+  int nv, nx, ng, nj;
+  int base;  ///< index of the first joint dof in v (6 with a floating base, else 0)
+};
+
+StepContext makeContext(const CoupledModel& m, CoupledData& d);
+
+/// "coupled step <index>", for messages; built only when a message is.
+std::string stepName(int step_index);
+
+/// Motor torque limit of joint j (N·m; <= 0: none).
+double torqueLimit(const CoupledModel& m, int j);
+
+// ---- assembly (coupled_system.cpp) ----
+
+/// Backward-Euler terms of the skin's incremental potential for a step from (x, v) in d.fem:
+/// x_ref = x, x_hat = x + dt v, force = gravity (the caller adds its external forces).
+void setSkinStepTerms(const CoupledModel& m, CoupledData& d, double dt);
+
+/// Skeleton potential Phi_r(w) = |w - dt v|^2_M / (2 dt^2) + w^T D w / (2 dt) + h^T w - tau^T w
+/// (plus the implicit servo springs) at d.mb's M, h; gradient g (nv) and Hessian Hs (nv x nv)
+/// where not null.
+double skeletonPotential(const StepContext& c, const JointSetup& js, const VecX& w, VecX* g,
+                         MatX* Hs);
+
+/// Glue dofs of y (3 #V) from w (nv), exactly: y_G = R(q (+) w) r + t(q (+) w); with `jacobian`
+/// also d.Jg = d y_G / d w at q (+) w (root rotation: body-frame derivative, exact at w = 0).
+/// Leaves d.mb at q (+) w.
+void setGlueDofs(const StepContext& c, const VecX& q_start, const VecX& w, VecX& y, bool jacobian);
+
+/// What assembleNewtonSystem returns besides the matrices in d.
+struct SystemValues {
+  double phi = 0;          ///< Phi at (w, y) (J)
+  double resid = 0;        ///< max |gradient| over free skin dofs and non-imposed skeleton dofs
+  double collision_s = 0;  ///< time in the collision penalties (s)
+};
+
+/// The Newton system at (w, y): d.S (skeleton block incl. the skin through the glue), d.g_w,
+/// d.grad (full skin gradient), d.H (full skin Hessian), d.Hff (constrained dofs -> identity),
+/// d.P (= H Jg on free rows coupled to the glue, zero elsewhere), d.ws.PG, d.ws.gG, d.ws.gF.
+/// Sets y's glue dofs from w (setGlueDofs).
+SystemValues assembleNewtonSystem(const StepContext& c, const VecX& q_start, const JointSetup& js,
+                                  const VecX& w, VecX& y);
+
+/// Symbolic analysis on the first factorization and after a self-collision pattern change.
+void analyzeIfNeeded(CoupledData& d);
+
+// ---- Newton (coupled_newton.cpp) ----
+
+struct NewtonResult {
+  int iterations = 0;
+  bool converged = false;
+  double residual = 0;  ///< last max free residual (N)
+};
+
+/// Minimizes Phi over (d.w, free dofs of d.y) with this round's constraints (d.constrained_dof,
+/// d.fem.terms) from the current d.w, d.y; leaves d.grad and d.g_w (including the skin's pull
+/// through the glue) at the final iterate. Adds its timings to rep. Throws Error(kNumerical)
+/// naming the step on a non-finite gradient or step, or a failed line search.
+NewtonResult solveRound(const StepContext& c, const JointSetup& js, const fem::NewtonOptions& opt,
+                        CoupledStepReport& rep);
+
+// ---- contact rounds (contact_rounds.cpp) ----
+
+/// Initial active set of the step: every candidate in contact restarts as kStick at its
+/// current (x, y); a free one whose predictor x_hat is below the ground becomes kStick.
+void initialActiveSet(const CoupledModel& m, CoupledData& d);
+
+/// The active-set rounds of one step (at most contact.max_rounds), each a solveRound; updates
+/// d.contact_mode, d.contact_force, d.contact_anchor and d.ws.joints (saturation) and the
+/// report's round, iteration and convergence counts.
+void runContactRounds(const StepContext& c, const fem::NewtonOptions& newton,
+                      CoupledStepReport& rep);
+
+}  // namespace skinbot::physics::coupling::stages
