@@ -37,12 +37,6 @@ std::string reportDate() {
 }
 
 json robotSummary(const design::RobotSpec& r, const mesh::MeshReport& body) {
-  double printed = 0, motors = 0, payload = 0;
-  for (const auto& l : r.links) {
-    printed += l.printed_mass_kg;
-    motors += l.motor_mass_kg;
-    payload += l.payload_mass_kg;
-  }
   json j;
   j["robot"] = r.name;
   j["robot_title"] = r.title;
@@ -62,15 +56,9 @@ json robotSummary(const design::RobotSpec& r, const mesh::MeshReport& body) {
   j["body_area_m2"] = std::round(body.area_m2 * 1e4) / 1e4;
   j["body_volume_m3"] = round6(body.signed_volume_m3);
   j["body_watertight"] = body.watertight();
-  j["weight_kg"] = round6(r.skeletonMassKg() + r.skin_mass_estimate_kg);
+  // Masses (weight_kg, skin_mass_kg, mass_breakdown_kg) come from the design (designSummary):
+  // the parts and the tetrahedral shell, one value for each quantity.
   j["weight_target_kg"] = r.total_mass_kg;
-  j["mass_breakdown_kg"] = {{"printed_parts", round6(printed)},
-                            {"servos", round6(motors)},
-                            {"payload", round6(payload)},
-                            {"skin_estimate", round6(r.skin_mass_estimate_kg)}};
-  j["skin_mass_kg"] = round6(r.skin_mass_estimate_kg);
-  j["skin_mass_method"] =
-      "body surface area x thickness x density (estimate until the tetrahedral skin exists)";
   j["standing_height_m"] = round6(r.root_height_m);
   j["motor"] = {{"model", r.motor.model},
                 {"torque_limit_nm", r.motor.torque_limit_nm},

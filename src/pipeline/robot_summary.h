@@ -15,8 +15,9 @@ std::string reportDate();
 /// Stage times as summary.json's timings_s: {stage: seconds, rounded to 1 ms}.
 nlohmann::json stageTimesJson(const StageTimes& times);
 
-/// Figures named plainly: robot, joints (motor joints), links, body surface figures,
-/// weight_kg with its breakdown, motor, skin material. Figures of stages that have not run
+/// Figures named plainly: robot, joints (motor joints), links, body surface figures, the
+/// declared weight (weight_target_kg), motor, skin material. The masses themselves are the
+/// design's (designSummary). Figures of stages that have not run
 /// (skin_vertices, glue_vertices, per_frame_optimization_s) are null, never guessed.
 nlohmann::json robotSummary(const design::RobotSpec& robot, const mesh::MeshReport& body);
 

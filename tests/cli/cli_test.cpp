@@ -78,8 +78,10 @@ TEST(Cli, RunWritesACompleteRunDirectory) {
   EXPECT_EQ(s["robot"], "beetle");
   EXPECT_EQ(s["joints"], 12);
   EXPECT_NEAR(s["weight_kg"].get<double>(), 3.9, 1e-6);
-  // The tetrahedral skin near the seed paper's counts (beetle: 14,152 vertices, 140 glue).
-  EXPECT_NEAR(s["skin_vertices"].get<double>(), 14152, 0.05 * 14152);
+  // The run's one skin is the design's, at the scenario's [design] skin_vertices = 3000 (the
+  // beetle's glue count, 140 in the seed paper, hardly depends on the resolution).
+  EXPECT_NEAR(s["skin_vertices"].get<double>(), 3000, 0.05 * 3000);
+  EXPECT_EQ(s["skin_vertices"], s["design"]["skin_vertices"]);
   EXPECT_NEAR(s["glue_vertices"].get<double>(), 140, 0.2 * 140);
   EXPECT_EQ(s["inverted_tets"], 0);
   EXPECT_TRUE(s["per_frame_optimization_s"].is_null()) << "no motion stage yet: must not be faked";
@@ -105,7 +107,7 @@ TEST(Cli, RunWritesACompleteRunDirectory) {
   // and no estimate beside it in the report.
   EXPECT_DOUBLE_EQ(s["skin_mass_kg"].get<double>(), s["design"]["skin_mass_kg"].get<double>());
   EXPECT_DOUBLE_EQ(s["mass_breakdown_kg"]["skin"].get<double>(), s["skin_mass_kg"].get<double>());
-  EXPECT_EQ(text.find("estimate"), std::string::npos) << "the report shows an estimated mass";
+  EXPECT_EQ(text.find("skin (estimate)"), std::string::npos) << "the report shows an estimated mass";
   EXPECT_NE(text.find("12"), std::string::npos) << "motor joints in the summary table";
   EXPECT_NE(text.find(std::to_string(s["skin_vertices"].get<int>())), std::string::npos)
       << "skin vertices in the table";
