@@ -120,3 +120,42 @@ TEST(FeetFromRobot, RestSolesLieOnTheGroundUnderTheFootTips) {
 
 }  // namespace
 }  // namespace skinbot::motion
+
+namespace skinbot::motion {
+namespace {
+
+TEST(FeetFromDesign, SoleCentreRadiusAndOutlineComeFromThePatches) {
+  design::DesignedRobot d;
+  d.robot = design::loadRobot(design::dataDir() / "robots" / "beetle" / "robot.toml", false);
+  const GaitPlan plan = test::makeTestPlan(d.robot, {});
+  // Foot 0 gets a square sole of side 4 cm centred 5 mm in front of its tip, split into two
+  // patches; the other feet have none and keep the skeleton's sole.
+  const int link = plan.feet[0].foot_link;
+  const Vec3 tip = d.robot.links[link].endW();
+  const Vec3 centre(tip.x() + 0.005, tip.y(), 0.0);
+  d.outer_surface.V.resize(5, 3);
+  d.outer_surface.V.row(0) = (centre + Vec3(0.02, 0.02, 0)).transpose();
+  d.outer_surface.V.row(1) = (centre + Vec3(-0.02, 0.02, 0)).transpose();
+  d.outer_surface.V.row(2) = (centre + Vec3(-0.02, -0.02, 0)).transpose();
+  d.outer_surface.V.row(3) = (centre + Vec3(0.02, -0.02, 0)).transpose();
+  d.outer_surface.V.row(4) = centre.transpose();
+  design::SolePatch a, b;
+  a.foot_link = b.foot_link = link;
+  a.vertices = {0, 1, 4};
+  b.vertices = {2, 3};
+  d.soles = {a, b};
+  const auto feet = feetFromDesign(d, plan);
+  const auto bare = feetFromRobot(d.robot, plan);
+  const Vec3 sole = d.robot.links[link].p_WJ + feet[0].p_LSole;
+  // Centroid of the five vertices: the centre.
+  EXPECT_LT((sole - centre).norm(), 1e-12);
+  EXPECT_NEAR(feet[0].radius_m, 0.02 * std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(feet[0].outline_m.size(), 5u);
+  for (size_t k = 1; k < feet.size(); ++k) {
+    EXPECT_EQ(feet[k].p_LSole, bare[k].p_LSole);
+    EXPECT_EQ(feet[k].radius_m, bare[k].radius_m);
+  }
+}
+
+}  // namespace
+}  // namespace skinbot::motion
