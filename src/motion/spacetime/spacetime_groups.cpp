@@ -180,10 +180,21 @@ void SpacetimeProblem::Impl::buildGroups() {
   }
 }
 
+bool isNonlinearConstraint(GroupKind kind) {
+  return kind == GroupKind::kGround || kind == GroupKind::kNoSlide || kind == GroupKind::kRoot ||
+         kind == GroupKind::kCop || kind == GroupKind::kComPolygon;
+}
+
 void SpacetimeProblem::Impl::buildHessianStructure() {
   std::unordered_map<long long, int> index;
   index.reserve(static_cast<size_t>(nvar) * 64);
-  for (Group& g : residual_groups) {
+  std::vector<Group*> groups;
+  for (Group& g : residual_groups) groups.push_back(&g);
+  if (options.constraint_curvature)
+    for (Group& g : constraint_groups)
+      if (isNonlinearConstraint(g.kind)) groups.push_back(&g);
+  for (Group* gp : groups) {
+    Group& g = *gp;
     const int c = static_cast<int>(g.cols.size());
     g.hess_index.resize(static_cast<size_t>(c) * (c + 1) / 2);
     int at = 0;

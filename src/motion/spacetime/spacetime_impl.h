@@ -48,8 +48,16 @@ struct Group {
   double lower = 0, upper = 0;  ///< row bounds (constraints; all rows alike except speed)
   int first_row = 0;            ///< first row in g or r
   int first_nnz = 0;            ///< first Jacobian entry (constraints: in g's Jacobian)
-  std::vector<int> hess_index;  ///< residuals: lower-triangle pairs (a >= b) -> Hessian entry
+  std::vector<int> hess_index;  ///< lower-triangle pairs (a >= b) -> Hessian entry
+  /// Nonlinear constraints: partitioned SR1 estimate of sum_rows lambda_r d2g_r / dx2 over
+  /// `cols`, and the point and Jacobian of its last update.
+  MatX curvature;
+  VecX x_prev;
+  MatX jac_prev;
 };
+
+/// True for the constraint families whose curvature the SR1 update estimates.
+bool isNonlinearConstraint(GroupKind kind);
 
 struct SpacetimeProblem::Impl {
   Impl(const physics::multibody::Model& model, const GaitPlan& plan,

@@ -1,5 +1,6 @@
 #include "motion/spacetime/spacetime_problem.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
@@ -297,20 +298,54 @@ void SpacetimeProblem::hessianStructure(std::vector<int>& rows, std::vector<int>
 }
 
 bool SpacetimeProblem::hessianValues(const Eigen::Ref<const VecX>& x, bool, double sigma_f,
-                                     const Eigen::Ref<const VecX>&, Eigen::Ref<VecX> values) {
+                                     const Eigen::Ref<const VecX>& lambda,
+                                     Eigen::Ref<VecX> values) {
   impl_->update(x, false);
   const auto start = std::chrono::steady_clock::now();
   values.setZero();
-  for (size_t g = 0; g < impl_->residual_groups.size(); ++g) {
-    const Group& grp = impl_->residual_groups[g];
-    const MatX H = 2.0 * sigma_f * impl_->group_jacs[g].transpose() * impl_->group_jacs[g];
+  auto scatter = [&](const Group& grp, const MatX& H) {
     int at = 0;
     for (Eigen::Index a = 0; a < H.rows(); ++a)
       for (Eigen::Index b = 0; b <= a; ++b) values(grp.hess_index[at++]) += H(a, b);
+  };
+  // Step 1: Gauss-Newton of the least-squares objective.
+  for (size_t g = 0; g < impl_->residual_groups.size(); ++g) {
+    const MatX& J = impl_->group_jacs[g];
+    scatter(impl_->residual_groups[g], 2.0 * sigma_f * J.transpose() * J);
+  }
+  // Step 2: partitioned SR1 estimate of the nonlinear constraints' curvature.
+  if (impl_->options.constraint_curvature) {
+    const size_t R = impl_->residual_groups.size();
+    for (size_t c = 0; c < impl_->constraint_groups.size(); ++c) {
+      Group& grp = impl_->constraint_groups[c];
+      if (!isNonlinearConstraint(grp.kind)) continue;
+      const MatX& J = impl_->group_jacs[R + c];
+      const int nc = static_cast<int>(grp.cols.size());
+      VecX xs(nc);
+      for (int a = 0; a < nc; ++a) xs(a) = x(grp.cols[a]);
+      const VecX lam = lambda.segment(grp.first_row, grp.rows);
+      if (grp.curvature.rows() != nc) {
+        grp.curvature.setZero(nc, nc);
+      } else {
+        const VecX s = xs - grp.x_prev;
+        const VecX y = (J - grp.jac_prev).transpose() * lam;
+        const VecX r = y - grp.curvature * s;
+        const double rs = r.dot(s);
+        if (std::abs(rs) > 1e-8 * r.norm() * s.norm() && s.norm() > 1e-12)
+          grp.curvature += r * r.transpose() / rs;
+      }
+      grp.x_prev = xs;
+      grp.jac_prev = J;
+      // Only the positive part enters the Hessian: an indefinite block would make Ipopt
+      // regularize the whole matrix heavily (tiny steps).
+      const Eigen::SelfAdjointEigenSolver<MatX> eig(grp.curvature);
+      scatter(grp, eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() *
+                       eig.eigenvectors().transpose());
+    }
   }
   impl_->derivative_s +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return true;
+  return values.allFinite();
 }
 
 }  // namespace skinbot::motion

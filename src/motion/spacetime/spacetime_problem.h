@@ -36,8 +36,11 @@
 /// Derivatives: exact, by forward-mode automatic differentiation of frame-local blocks
 /// (kinematics over x_i, dynamics over the stencil x_i-1, x_i, x_i+1, wrenches_i), assembled
 /// sparse. Hessian: Gauss-Newton of the least-squares objective, 2 sigma J_r^T J_r, with the
-/// constraints' curvature left out (so hessianValues ignores lambda); it is positive
-/// semi-definite, and Ipopt's inertia correction regularizes it.
+/// constraints' curvature left out by default (positive semi-definite; Ipopt's inertia
+/// correction regularizes it). Optionally (options.constraint_curvature) the positive part of
+/// a partitioned SR1 quasi-Newton estimate of sum lambda_j d2g_j/dx2 per nonlinear constraint
+/// block (Griewank-Toint) is added, updated at every hessianValues call from the change of
+/// J_block^T lambda (zero at first, so the first iteration is pure Gauss-Newton).
 #include <memory>
 #include <string>
 #include <vector>
@@ -78,6 +81,12 @@ struct SpacetimeOptions {
   double orientation_window_s = 0.06;  ///< a_o acts this long (s, >= 0) around switches
   double cop_inset_m = 0.0;            ///< support polygon shrunk by this (m, >= 0)
   bool kinematic_only = false;         ///< the baseline: no dynamics, no wrenches
+  /// Add a partitioned SR1 estimate of the nonlinear constraints' curvature (per frame block,
+  /// from the change of J_block^T lambda between Hessian evaluations) to the Gauss-Newton
+  /// Hessian (only its positive part: an indefinite estimate makes Ipopt regularize heavily);
+  /// false = pure Gauss-Newton. Measured on 26-frame plans: beetle trot 39 iterations instead
+  /// of 70, but the lizard walk no longer converges in 300; so off by default.
+  bool constraint_curvature = false;
 };
 
 /// What changes between rounds (all optional).

@@ -85,5 +85,17 @@ TEST(SolveSpacetime, BeetleTrotConverges) {
   expectPlanIsFeasible(c, again);
 }
 
+TEST(SolveSpacetime, BeetleTrotConvergesWithTheConstraintCurvatureEstimate) {
+  const Case c = beetle("trot", 26);
+  SpacetimeSolveOptions o;
+  o.problem.constraint_curvature = true;
+  const SpacetimeResult r =
+      solveSpacetime(c.model, c.plan, c.feet, design::restConfiguration(c.robot), o);
+  std::cout << "beetle trot 26 frames, SR1 curvature: " << r.status << ", " << r.iterations
+            << " iterations, " << r.seconds << " s\n";
+  ASSERT_TRUE(r.success) << r.status;
+  expectPlanIsFeasible(c, r);
+}
+
 }  // namespace
 }  // namespace skinbot::motion

@@ -189,6 +189,36 @@ TEST(SpacetimeProblem, InitialGuessPutsTheRestPoseOnTheComTarget) {
   }
 }
 
+TEST(SpacetimeProblem, ConstraintCurvatureAddsAPositiveSemiDefiniteTerm) {
+  const Fixture f = load("beetle", "trot", 5);
+  SpacetimeOptions o;
+  o.constraint_curvature = true;
+  SpacetimeProblem p(f.model, f.plan, feetFromRobot(f.robot, f.plan), o);
+  std::mt19937 rng(9);
+  const VecX x1 = randomPoint(p, f, rng), x2 = randomPoint(p, f, rng);
+  const NlpSizes s = p.sizes();
+  const VecX lambda = VecX::Random(s.m);
+  std::vector<int> hr, hc;
+  p.hessianStructure(hr, hc);
+  VecX v(s.hess_nnz);
+  ASSERT_TRUE(p.hessianValues(x1, true, 1.0, lambda, v));
+  ASSERT_TRUE(p.hessianValues(x2, true, 1.0, lambda, v));  // one SR1 update from x1 to x2
+  MatX H = MatX::Zero(s.n, s.n);
+  for (int k = 0; k < s.hess_nnz; ++k) H(hr[k], hc[k]) += v(k);
+  VecX r;
+  std::vector<int> rr, rc;
+  std::vector<double> rv;
+  p.residuals(x2, r, rr, rc, rv);
+  MatX Jr = MatX::Zero(r.size(), s.n);
+  for (size_t k = 0; k < rr.size(); ++k) Jr(rr[k], rc[k]) += rv[k];
+  MatX D = H - MatX((2.0 * Jr.transpose() * Jr).triangularView<Eigen::Lower>());
+  D = MatX(D.triangularView<Eigen::Lower>()) +
+      MatX(D.triangularView<Eigen::StrictlyLower>()).transpose();
+  const VecX eig = Eigen::SelfAdjointEigenSolver<MatX>(D).eigenvalues();
+  EXPECT_GT(eig.maxCoeff(), 1e-9);                    // the update did something
+  EXPECT_GT(eig.minCoeff(), -1e-9 * eig.maxCoeff());  // and only its positive part entered
+}
+
 TEST(SpacetimeProblem, RejectsMismatchedInputs) {
   const Fixture f = load("beetle", "trot", 6);
   std::vector<SpacetimeFoot> feet = feetFromRobot(f.robot, f.plan);
