@@ -53,6 +53,12 @@ std::vector<SpacetimeFoot> feetFromDesign(const design::DesignedRobot& design,
   return feet;
 }
 
+SpacetimeOptions spacetimeOptionsFor(const design::RobotSpec& robot) {
+  SpacetimeOptions o;
+  o.max_speed_rad_s = robot.motor.max_speed_rad_s;
+  return o;
+}
+
 double addSkinMass(mb::Model& model, const VecX& q_rest, const TetMesh& skin, const VecXi& skinning,
                    double density_kg_m3) {
   if (!(density_kg_m3 > 0)) throwBadInput("addSkinMass: density_kg_m3 must be > 0");

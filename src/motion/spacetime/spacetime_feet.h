@@ -23,6 +23,10 @@ std::vector<SpacetimeFoot> feetFromRobot(const design::RobotSpec& robot, const G
 std::vector<SpacetimeFoot> feetFromDesign(const design::DesignedRobot& design,
                                           const GaitPlan& plan);
 
+/// SpacetimeOptions with the robot's servo speed limit (RobotSpec::motor.max_speed_rad_s); the
+/// rest at their defaults.
+SpacetimeOptions spacetimeOptionsFor(const design::RobotSpec& robot);
+
 /// Adds the skin to the skeleton as static extra link mass (DESIGN.md initialization): each
 /// vertex of `skin` carries a quarter of the mass (volume x density) of every tet touching it,
 /// and that lumped mass joins the link skinning(v) follows (mass, COM, inertia about the COM,

@@ -104,6 +104,12 @@ TEST(AddSkinMass, RejectsAVertexOnAMissingLink) {
   EXPECT_THROW(addSkinMass(model, design::restConfiguration(robot), skin, skinning, 1000.0), Error);
 }
 
+TEST(SpacetimeOptionsFor, TakesTheServoSpeedLimit) {
+  auto robot = design::loadRobot(design::dataDir() / "robots" / "beetle" / "robot.toml", false);
+  robot.motor.max_speed_rad_s = 3.25;
+  EXPECT_EQ(spacetimeOptionsFor(robot).max_speed_rad_s, 3.25);
+}
+
 TEST(FeetFromRobot, RestSolesLieOnTheGroundUnderTheFootTips) {
   const auto robot =
       design::loadRobot(design::dataDir() / "robots" / "beetle" / "robot.toml", false);
