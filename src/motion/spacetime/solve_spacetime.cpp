@@ -11,7 +11,7 @@ namespace skinbot::motion {
 
 namespace {
 
-/// Re-expresses nothing: the warm start keeps the previous references so x means the same.
+/// A warm start keeps the previous references, so the previous x means the same motion.
 void applyWarmStart(const SpacetimeResult& warm, SpacetimeInputs& inputs, IpoptOptions& ipopt) {
   inputs.R_ref = warm.R_ref;
   inputs.x0 = warm.x;
@@ -19,8 +19,7 @@ void applyWarmStart(const SpacetimeResult& warm, SpacetimeInputs& inputs, IpoptO
   ipopt.multipliers_start = warm.multipliers;
 }
 
-void decode(SpacetimeProblem& problem, const GaitPlan& plan, const VecX& x, int n,
-            SpacetimeResult& r) {
+void decode(SpacetimeProblem& problem, const VecX& x, int n, SpacetimeResult& r) {
   const int N = problem.frames();
   for (int i = 0; i < N; ++i) {
     const SpacetimeFrame f = problem.frame(x, i);
@@ -41,7 +40,6 @@ void decode(SpacetimeProblem& problem, const GaitPlan& plan, const VecX& x, int 
     r.cop.push_back(cop);
     r.cop_margin_m.push_back(problem.supportPolygon(i).margin(cop));
   }
-  (void)plan;
 }
 
 }  // namespace
@@ -85,7 +83,7 @@ SpacetimeResult solveSpacetime(const physics::multibody::Model& model, const Gai
   r.ipopt_seconds = std::max(0.0, ir.seconds - r.derivative_seconds);
   if (r.x.size() == problem.numVariables()) {
     r.objective_terms = problem.objectiveTerms(r.x);
-    decode(problem, plan, r.x, model.numJoints(), r);
+    decode(problem, r.x, model.numJoints(), r);
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;

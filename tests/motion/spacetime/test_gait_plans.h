@@ -58,7 +58,6 @@ inline GaitPlan makeTestPlan(const design::RobotSpec& robot, const TestGait& t) 
     plan.feet.push_back(fp);
   }
   const std::vector<SpacetimeFoot> soles = feetFromRobot(robot, plan);
-  const double stride = t.speed_m_s * t.cycle_s;
   for (size_t k = 0; k < plan.feet.size(); ++k) {
     FootPlan& fp = plan.feet[k];
     const bool front = fp.leg.find("front") != std::string::npos;
@@ -86,7 +85,6 @@ inline GaitPlan makeTestPlan(const design::RobotSpec& robot, const TestGait& t) 
         fp.p_WSole.push_back(p);
       }
     }
-    (void)stride;
   }
   for (int i = 0; i < t.frames; ++i) {
     plan.p_WCom.push_back(com0 + Vec3(t.speed_m_s * i * t.timestep_s, 0, 0));
