@@ -27,6 +27,13 @@ std::string num(const json& v, const char* fmt = "%.3g") {
   return b;
 }
 
+std::string percent(const json& v) {
+  if (!v.is_number()) return "n/a";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.0f %%", 100.0 * v.get<double>());
+  return b;
+}
+
 /// One row per figure, one column per result.
 json figureRows(const json& s) {
   const std::pair<const char*, const char*> rows[] = {
@@ -65,9 +72,9 @@ json torqueRows(const json& s, const design::RobotSpec& robot) {
     r["joint"] = j;
     r["plan"] = num(get("plan", "torque_max_nm"));
     r["simulation"] = num(get("simulation", "torque_max_nm"));
-    r["saturated"] = num(get("simulation", "saturated_fraction"), "%.1f");
+    r["saturated"] = percent(get("simulation", "saturated_fraction"));
     r["baseline"] = num(get("baseline", "torque_max_nm"));
-    r["baseline_saturated"] = num(get("baseline", "saturated_fraction"), "%.1f");
+    r["baseline_saturated"] = percent(get("baseline", "saturated_fraction"));
     out.push_back(r);
   }
   return out;

@@ -1,0 +1,86 @@
+// skinbot plan end to end on a small trot: the space-time plan, the kinematic-only baseline,
+// both checked in the full simulation, the servo program and sketch, summary, report, video.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_util.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kTrot = R"([scenario]
+name = "tiny_trot"
+robot = "beetle"
+[motion]
+gait = "trot"
+speed_m_s = 0.05
+cycle_s = 0.4
+cycles = 1
+step_height_m = 0.02
+timestep_s = 0.01
+[simulation]
+skin_vertices = 1000
+[output]
+width_px = 160
+height_px = 120
+fps = 10
+)";
+
+}  // namespace
+
+TEST(PlanCommand, PlansChecksAndWritesEverything) {
+  const fs::path d = skinbot::test::freshCliDir("plan_tiny");
+  std::ofstream(d / "s.toml") << kTrot;
+  const auto r = skinbot::test::runSkinbot("plan " + (d / "s.toml").string() + " --out " +
+                                           (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const fs::path out = d / "out";
+  for (const char* f :
+       {"summary.json", "report.pdf", "plan/plan.csv", "plan/baseline_plan.csv",
+        "plan/simulation.csv", "plan/baseline_simulation.csv", "servo/servo_program.csv",
+        "servo/servo_program.json", "servo/beetle_gait/beetle_gait.ino",
+        "video/plan_simulation.mp4", "log.txt"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  std::ifstream in(out / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["frames"], 41);
+  EXPECT_EQ(s["spacetime_status"], "Solve_Succeeded");
+  EXPECT_GT(s["spacetime_iterations"].get<int>(), 0);
+  EXPECT_LT(s["max_constraint_violation"].get<double>(), 1e-5);
+  for (const char* obj : {"plan", "simulation", "baseline"}) {
+    ASSERT_TRUE(s.contains(obj)) << obj;
+    for (const char* k : {"distance_m", "speed_m_s", "torque_max_nm", "saturated_fraction",
+                          "cop_margin_min_m", "cop_outside_frames", "unscheduled_contact_frames",
+                          "backward_slips", "root_roll_range_deg", "root_pitch_range_deg"})
+      EXPECT_TRUE(s[obj].contains(k)) << obj << "." << k;
+    EXPECT_EQ(s[obj]["torque_max_nm"].size(), 12u) << obj << ": one entry per motor";
+  }
+  // The plan keeps its own COP inside its support polygon and its motors within the limit.
+  EXPECT_EQ(s["plan"]["cop_outside_frames"], 0);
+  for (const auto& [joint, tau] : s["plan"]["torque_max_nm"].items())
+    EXPECT_LE(tau.get<double>(), 1.96 + 1e-6) << joint;
+  // The simulation ran every frame, and its torques never exceed the servo limit.
+  EXPECT_TRUE(s["simulation"]["failure"].is_null()) << s["simulation"]["failure"];
+  EXPECT_EQ(s["simulation"]["frames"], 41);
+  for (const auto& [joint, tau] : s["simulation"]["torque_max_nm"].items())
+    EXPECT_LE(tau.get<double>(), 1.96 + 1e-6) << joint;
+  // The servo program plays the 0.4 s cycle at 50 Hz (periodic: no repeated end frame).
+  EXPECT_EQ(s["servo_program"]["frames"], 20);
+}
+
+TEST(PlanCommand, BadMotionInputExitsTwoNamingTheKeyAndWritesNothing) {
+  const fs::path d = skinbot::test::freshCliDir("plan_bad");
+  std::string sc = kTrot;
+  sc.replace(sc.find("speed_m_s = 0.05"), 16, "speed_m_s = -1.0");
+  std::ofstream(d / "s.toml") << sc;
+  const auto r = skinbot::test::runSkinbot("plan " + (d / "s.toml").string() + " --out " +
+                                           (d / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("speed_m_s"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "out"));
+}
