@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "mesh/mesh_check.h"
+#include "mesh/signed_volume.h"
 #include "mesh/surface_smoothing.h"
 
 namespace skinbot::design {
@@ -24,7 +25,7 @@ double canonicalVolume(const Tet& t) {
   static constexpr double P[6][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0},
                                      {0, 0, 1}, {1, 0, 1}, {0, 1, 1}};
   auto v = [&](int i) { return Vec3(P[t[i]][0], P[t[i]][1], P[t[i]][2]); };
-  return (v(1) - v(0)).cross(v(2) - v(0)).dot(v(3) - v(0));
+  return mesh::tetSignedVolume(v(0), v(1), v(2), v(3));
 }
 
 Tet oriented(Tet t) {
@@ -53,10 +54,6 @@ std::array<Tet, 3> splitPrism(const std::array<int, 6>& r) {
     out[2] = oriented({m, j, j + 3, i + 3});
   }
   return out;
-}
-
-double tetVolume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  return (b - a).cross(c - a).dot(d - a) / 6.0;
 }
 
 /// The six interior dihedral angles (rad) of tet (p0..p3); 0 for a degenerate tet.
@@ -303,7 +300,7 @@ class ShellBuilder {
       for (const Tet& t : prismTets(f, k)) {
         const Vec3 p[4] = {V_.row(t[0]).transpose(), V_.row(t[1]).transpose(),
                            V_.row(t[2]).transpose(), V_.row(t[3]).transpose()};
-        if (tetVolume(p[0], p[1], p[2], p[3]) <= flatVolume(f)) return -1;
+        if (mesh::tetSignedVolume(p[0], p[1], p[2], p[3]) <= flatVolume(f)) return -1;
         for (double a : dihedrals(p)) worst = std::min(worst, a);
       }
     return worst;
@@ -317,7 +314,8 @@ class ShellBuilder {
       int here = 0;
       for (int k = 0; k < L_; ++k)
         for (const Tet& t : prismTets(f, k))
-          if (tetVolume(V_.row(t[0]), V_.row(t[1]), V_.row(t[2]), V_.row(t[3])) <= flatVolume(f))
+          if (mesh::tetSignedVolume(V_.row(t[0]), V_.row(t[1]), V_.row(t[2]), V_.row(t[3])) <=
+              flatVolume(f))
             ++here;
       if (here) faces.push_back(f), tets += here;
     }
@@ -505,7 +503,7 @@ class ShellBuilder {
     for (Eigen::Index t = 0; t < out.tets.T.rows(); ++t) {
       Vec3 p[4];
       for (int c = 0; c < 4; ++c) p[c] = V_.row(out.tets.T(t, c)).transpose();
-      const double vol = tetVolume(p[0], p[1], p[2], p[3]);
+      const double vol = mesh::tetSignedVolume(p[0], p[1], p[2], p[3]);
       q.min_volume_m3 = std::min(q.min_volume_m3, vol);
       q.max_volume_m3 = std::max(q.max_volume_m3, vol);
       q.volume_m3 += vol;

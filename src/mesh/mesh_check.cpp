@@ -2,21 +2,13 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <numeric>
 #include <unordered_map>
+
+#include "mesh/signed_volume.h"
+#include "mesh/union_find.h"
 
 namespace skinbot::mesh {
 namespace {
-
-struct UnionFind {
-  std::vector<int> p;
-  explicit UnionFind(int n) : p(static_cast<size_t>(n)) { std::iota(p.begin(), p.end(), 0); }
-  int find(int x) {
-    while (p[x] != x) x = p[x] = p[p[x]];
-    return x;
-  }
-  void unite(int a, int b) { p[find(a)] = find(b); }
-};
 
 uint64_t edgeKey(int a, int b) {
   if (a > b) std::swap(a, b);
@@ -68,7 +60,7 @@ MeshReport checkMesh(const TriMesh& m, double degenerate_area) {
     const Vec3 a = m.V.row(i0), b = m.V.row(i1), c = m.V.row(i2);
     const Vec3 n = (b - a).cross(c - a);
     r.area_m2 += 0.5 * n.norm();
-    r.signed_volume_m3 += a.dot(b.cross(c)) / 6.0;
+    r.signed_volume_m3 += tetSignedVolume(Vec3::Zero(), a, b, c);
     if (i0 == i1 || i1 == i2 || i0 == i2 || 0.5 * n.norm() <= degenerate_area) ++r.degenerate_faces;
     const int idx[3] = {i0, i1, i2};
     for (int k = 0; k < 3; ++k) {
@@ -111,22 +103,17 @@ MeshReport checkMesh(const TriMesh& m, double degenerate_area) {
     if (fs.size() < 2) continue;
     // Union faces around v that share an edge (v, w).
     std::unordered_map<int, int> other_to_face;
-    std::vector<int> parent(fs.size());
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](int x) {
-      while (parent[x] != x) x = parent[x] = parent[parent[x]];
-      return x;
-    };
+    UnionFind fan(static_cast<int>(fs.size()));
     for (size_t i = 0; i < fs.size(); ++i)
       for (int k = 0; k < 3; ++k) {
         const int w = m.F(fs[i], k);
         if (w == v) continue;
         auto [it, inserted] = other_to_face.emplace(w, static_cast<int>(i));
-        if (!inserted) parent[find(static_cast<int>(i))] = find(it->second);
+        if (!inserted) fan.unite(static_cast<int>(i), it->second);
       }
     int fans = 0;
     for (size_t i = 0; i < fs.size(); ++i)
-      fans += (find(static_cast<int>(i)) == static_cast<int>(i));
+      fans += (fan.find(static_cast<int>(i)) == static_cast<int>(i));
     if (fans > 1) ++r.nonmanifold_vertices;
   }
   return r;

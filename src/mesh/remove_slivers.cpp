@@ -3,48 +3,30 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <map>
-#include <numeric>
 #include <utility>
 #include <vector>
 
 #include "mesh/mesh_check.h"
+#include "mesh/union_find.h"
 
 namespace skinbot::mesh {
-namespace {
-
-int findRoot(std::vector<int>& parent, int v) {
-  while (parent[static_cast<size_t>(v)] != v) {
-    parent[static_cast<size_t>(v)] = parent[static_cast<size_t>(parent[static_cast<size_t>(v)])];
-    v = parent[static_cast<size_t>(v)];
-  }
-  return v;
-}
-
-}  // namespace
 
 TriMesh removeSlivers(const TriMesh& m, double tol, SliverReport* report) {
   SliverReport rep;
   const int nv = m.numVertices();
-  std::vector<int> parent(static_cast<size_t>(nv));
-  std::iota(parent.begin(), parent.end(), 0);
+  UnionFind merged(nv);
   auto P = [&](int v) -> Vec3 { return m.V.row(v).transpose(); };
   // 1. Needles: merge the ends of short edges (the lower index survives).
   for (int f = 0; f < m.numFaces(); ++f)
     for (int k = 0; k < 3; ++k) {
       const int a = m.F(f, k), b = m.F(f, (k + 1) % 3);
-      if (a < b && (P(a) - P(b)).norm() < tol) {
-        const int ra = findRoot(parent, a), rb = findRoot(parent, b);
-        if (ra != rb) {
-          parent[static_cast<size_t>(std::max(ra, rb))] = std::min(ra, rb);
-          ++rep.collapsed_edges;
-        }
-      }
+      if (a < b && (P(a) - P(b)).norm() < tol && merged.unite(a, b)) ++rep.collapsed_edges;
     }
   std::vector<std::array<int, 3>> faces;
   faces.reserve(static_cast<size_t>(m.numFaces()));
   for (int f = 0; f < m.numFaces(); ++f) {
-    const std::array<int, 3> t = {findRoot(parent, m.F(f, 0)), findRoot(parent, m.F(f, 1)),
-                                  findRoot(parent, m.F(f, 2))};
+    const std::array<int, 3> t = {merged.find(m.F(f, 0)), merged.find(m.F(f, 1)),
+                                  merged.find(m.F(f, 2))};
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
       ++rep.removed_faces;
       continue;

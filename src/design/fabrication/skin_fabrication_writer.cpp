@@ -1,24 +1,15 @@
 #include "design/fabrication/skin_fabrication_writer.h"
 
-#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "core/error.h"
 #include "io/atomic_file.h"
 #include "io/mesh_io.h"
+#include "mesh/signed_volume.h"
 
 namespace skinbot::design::fabrication {
 namespace {
-
-double volumeOf(const TriMesh& m) {
-  double v = 0;
-  for (int f = 0; f < m.numFaces(); ++f) {
-    const Vec3 a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
-    v += a.dot(b.cross(c)) / 6.0;
-  }
-  return v;
-}
 
 nlohmann::json vec(const Vec3& p) { return {p.x(), p.y(), p.z()}; }
 
@@ -71,10 +62,10 @@ void writeSkinFabrication(const std::filesystem::path& dir, const std::vector<Sk
                    {"block_volume_m3", m.block_volume_m3},
                    {"parting_axis", std::string(1, "xyz"[m.parting_axis])},
                    {"parting_offset_m", m.parting_offset_m},
-                   {"half_a_volume_m3", volumeOf(m.half_a)},
-                   {"half_b_volume_m3", volumeOf(m.half_b)},
-                   {"core_volume_m3", volumeOf(m.core)},
-                   {"outer_solid_volume_m3", volumeOf(m.outer_solid)},
+                   {"half_a_volume_m3", mesh::signedVolume(m.half_a)},
+                   {"half_b_volume_m3", mesh::signedVolume(m.half_b)},
+                   {"core_volume_m3", mesh::signedVolume(m.core)},
+                   {"outer_solid_volume_m3", mesh::signedVolume(m.outer_solid)},
                    {"keys_m", keys},
                    {"key_radius_m", m.key_radius_m},
                    {"sprue", cylinder(m.sprue)},

@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "design/glue_vertices.h"
+#include "mesh/signed_volume.h"
 
 namespace skinbot::design::fabrication {
 namespace {
@@ -160,11 +161,6 @@ int smoothSeams(std::vector<int>& piece, const SurfaceGraph& g) {
     ++moved;
   }
   return moved;
-}
-
-double tetVolume(const MatX3& V, const MatX4i& T, int t) {
-  const Vec3 a = V.row(T(t, 0)), b = V.row(T(t, 1)), c = V.row(T(t, 2)), d = V.row(T(t, 3));
-  return (b - a).cross(c - a).dot(d - a) / 6.0;
 }
 
 }  // namespace
@@ -469,7 +465,10 @@ std::vector<SkinPiece> splitSkinPieces(const SkinShell& shell, const RobotSpec& 
                                                              : PieceFaceKind::kCut;
       sp.surface_face_kind[static_cast<Eigen::Index>(k)] = static_cast<int>(kind);
     }
-    for (const int t : sp.tets) sp.volume_m3 += tetVolume(V, shell.tets.T, t);
+    const MatX4i& T = shell.tets.T;
+    for (const int t : sp.tets)
+      sp.volume_m3 +=
+          mesh::tetSignedVolume(V.row(T(t, 0)), V.row(T(t, 1)), V.row(T(t, 2)), V.row(T(t, 3)));
     sp.mass_kg = sp.volume_m3 * robot.skin.density_kg_m3;
     sp.min_thickness_m = std::numeric_limits<double>::infinity();
     for (const int v : used)

@@ -8,14 +8,6 @@
 
 namespace skinbot::physics::fem {
 
-double signedTetVolume(const Mat43& X) {
-  Mat3 Dm;
-  Dm.col(0) = (X.row(1) - X.row(0)).transpose();
-  Dm.col(1) = (X.row(2) - X.row(0)).transpose();
-  Dm.col(2) = (X.row(3) - X.row(0)).transpose();
-  return Dm.determinant() / 6.0;
-}
-
 TetElements precomputeTetElements(const TetMesh& rest) {
   const int nv = rest.numVertices(), nt = rest.numTets();
   if (nt < 1) throwBadInput("precomputeTetElements: the tet mesh has no tets");

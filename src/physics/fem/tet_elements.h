@@ -34,9 +34,6 @@ struct TetElements {
 /// longest edge).
 [[nodiscard]] TetElements precomputeTetElements(const TetMesh& rest);
 
-/// Signed volume det[X1-X0, X2-X0, X3-X0] / 6 (m^3) of one tet given its 4 vertices as rows.
-[[nodiscard]] double signedTetVolume(const Mat43& X);
-
 /// Deformation gradient F = x_local^T grad_N.
 ///   x_local  4 by 3, row a = deformed position of vertex a (m);  grad_N  4 by 3 (1/m)
 [[nodiscard]] inline Mat3 deformationGradient(const Mat43& x_local, const Mat43& grad_N) {
