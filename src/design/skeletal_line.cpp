@@ -8,8 +8,8 @@
 #include <set>
 
 #include "core/error.h"
+#include "mesh/mesh_distance.h"
 #include "mesh/remesh.h"
-#include "mesh/surface_distance.h"
 
 namespace skinbot::design {
 namespace {
@@ -283,7 +283,7 @@ SkeletalLine extractSkeletalLine(const TriMesh& body, const SkeletalLineOptions&
   const auto t1 = Clock::now();
   const mesh::CurveSkeleton sk = mesh::meanCurvatureSkeleton(remeshed, opt.contraction);
   const auto t2 = Clock::now();
-  const mesh::SurfaceDistance dist(body);
+  const mesh::MeshDistance dist(body);
   // The flow ran on the remeshed copy: in parts thinner than the remeshing's deviation a
   // node can end up just outside the input surface. Move such a node along its edge to
   // the deepest neighbour, to the first inside point (tenths of the edge).
@@ -301,7 +301,7 @@ SkeletalLine extractSkeletalLine(const TriMesh& body, const SkeletalLineOptions&
       int deepest = -1;
       double best = 0;
       for (int j : nb[static_cast<size_t>(i)]) {
-        const double d = dist.depth(moved.nodes.row(j).transpose());
+        const double d = -dist.signedDistance(moved.nodes.row(j).transpose());
         if (d > best) best = d, deepest = j;
       }
       all_inside = false;

@@ -11,7 +11,7 @@
 #include <optional>
 
 #include "core/error.h"
-#include "mesh/surface_distance.h"
+#include "mesh/mesh_distance.h"
 
 namespace skinbot::design {
 namespace {
@@ -20,7 +20,7 @@ Vec3 mirror(const Vec3& p) { return Vec3(p.x(), -p.y(), p.z()); }
 
 /// Distance from an inside point p along unit u to the surface, by sphere tracing on the
 /// unsigned distance (each step is the empty ball's radius, so it never overshoots).
-double trace(const mesh::SurfaceDistance& d, const Vec3& p, const Vec3& u) {
+double trace(const mesh::MeshDistance& d, const Vec3& p, const Vec3& u) {
   double t = 0;
   for (int it = 0; it < 400; ++it) {
     const double s = d.distance(p + t * u);
@@ -32,7 +32,7 @@ double trace(const mesh::SurfaceDistance& d, const Vec3& p, const Vec3& u) {
 
 /// Smallest distance to the surface across the link axis at p: rays in 8 directions
 /// perpendicular to the unit direction d.
-double lateralRadius(const mesh::SurfaceDistance& dist, const Vec3& p, const Vec3& d) {
+double lateralRadius(const mesh::MeshDistance& dist, const Vec3& p, const Vec3& d) {
   if (!dist.inside(p)) return 0;
   const Vec3 helper = std::abs(d.z()) < 0.9 ? Vec3::UnitZ() : Vec3::UnitX();
   const Vec3 e1 = d.cross(helper).normalized(), e2 = d.cross(e1);
@@ -101,7 +101,7 @@ EmbeddedSkeleton embedTemplate(const SkeletonTemplate& tpl, const TriMesh& body,
   if (!opt.max_leg_link_widths_m.empty() && opt.max_leg_link_widths_m.size() != tpl.leg.size())
     throwBadInput("embedTemplate: max_leg_link_widths_m needs one width per template leg link (" +
                   std::to_string(tpl.leg.size()) + ")");
-  const mesh::SurfaceDistance dist(body);
+  const mesh::MeshDistance dist(body);
   const double margin = opt.skin_thickness_m + opt.clearance_m;
   EmbeddedSkeleton out;
 
@@ -174,7 +174,7 @@ EmbeddedSkeleton embedTemplate(const SkeletonTemplate& tpl, const TriMesh& body,
         for (int k = 0; k <= 4; ++k) {
           if (i % 6 && j % 4 && k % 4) continue;  // surface samples only
           const Vec3 p = c + Vec3(a * (i / 3.0 - 1), b * (j / 2.0 - 1), h * (k / 2.0 - 1));
-          if (dist.depth(p) >= margin) continue;
+          if (dist.signedDistance(p) <= -margin) continue;
           (i % 6 == 0 && a > hip_span ? fail_end : fail_side) = true;
         }
     if (!fail_end && !fail_side) break;
@@ -214,7 +214,7 @@ EmbeddedSkeleton embedTemplate(const SkeletonTemplate& tpl, const TriMesh& body,
       const double L = opt.min_joint_spacing_m;
       auto fits = [&](double s) {
         for (double t : {-0.75, -0.5, -0.25, 0.0, 0.25})
-          if (dist.depth(along(P, std::clamp(s + t * L, 0.0, S))) < need) return false;
+          if (dist.signedDistance(along(P, std::clamp(s + t * L, 0.0, S))) > -need) return false;
         return true;
       };
       auto gap = [&](size_t k) {  // least spacing between joints k - 1 and k
@@ -250,7 +250,7 @@ EmbeddedSkeleton embedTemplate(const SkeletonTemplate& tpl, const TriMesh& body,
       for (size_t k = 1; k < nl; ++k)
         if (at[k] != nominal[k])
           fit_moves[static_cast<size_t>(q)].push_back(
-              {k, nominal[k] - at[k], fits(at[k]), dist.depth(along(P, at[k])) - margin});
+              {k, nominal[k] - at[k], fits(at[k]), -dist.signedDistance(along(P, at[k])) - margin});
     }
     std::vector<Vec3> J;
     for (size_t k = 0; k <= nl; ++k) J.push_back(k == nl ? P.back() : along(P, at[k]));
@@ -264,7 +264,7 @@ EmbeddedSkeleton embedTemplate(const SkeletonTemplate& tpl, const TriMesh& body,
     const std::vector<Vec3> JL = joints(left), JR = joints(left + 1);
     // Depth of a left-leg point (torso frame) and of its mirror image: the smaller.
     auto depthBoth = [&](const Vec3& p) {
-      return std::min(dist.depth(c + p), dist.depth(c + mirror(p)));
+      return std::min(-dist.signedDistance(c + p), -dist.signedDistance(c + mirror(p)));
     };
     // Right legs mirror the left ones: each joint is the point between the left leg's and the
     // mirrored right leg's that lies deepest inside both (their mean for a symmetric body).
@@ -371,7 +371,7 @@ EmbeddedSkeleton embedTemplate(const SkeletonTemplate& tpl, const TriMesh& body,
     Vec3 seg = P.back() - root;
     auto clear = [&](const Vec3& s) {
       for (int i = 1; i <= 20; ++i)
-        if (dist.depth(root + (i / 20.0) * s) < opt.clearance_m) return false;
+        if (dist.signedDistance(root + (i / 20.0) * s) > -opt.clearance_m) return false;
       return true;
     };
     for (int it = 0; it < 14 && !clear(seg); ++it) seg *= 0.95;

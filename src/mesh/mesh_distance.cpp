@@ -5,10 +5,13 @@
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <thread>
 #include <vector>
@@ -24,6 +27,7 @@ using Primitive = CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>;
 using Traits = CGAL::AABB_traits<Kernel, Primitive>;
 using Tree = CGAL::AABB_tree<Traits>;
 using Side = CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel, CGAL::Default, Tree>;
+namespace PMP = CGAL::Polygon_mesh_processing;
 }  // namespace
 
 struct MeshDistance::Impl {
@@ -34,22 +38,32 @@ struct MeshDistance::Impl {
 
 MeshDistance::MeshDistance(const TriMesh& mesh) : impl_(std::make_unique<Impl>()) {
   if (mesh.numFaces() == 0) throwBadInput("MeshDistance: the mesh has no faces");
-  SurfaceMesh& sm = impl_->sm;
-  sm.reserve(mesh.numVertices(), 3 * mesh.numFaces() / 2, mesh.numFaces());
+  std::vector<Point> points;
+  points.reserve(static_cast<size_t>(mesh.numVertices()));
   for (int v = 0; v < mesh.numVertices(); ++v)
-    sm.add_vertex(Point(mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2)));
+    points.emplace_back(mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2));
+  std::vector<std::array<std::size_t, 3>> polys;
+  polys.reserve(static_cast<size_t>(mesh.numFaces()));
   for (int f = 0; f < mesh.numFaces(); ++f) {
     for (int k = 0; k < 3; ++k)
       if (mesh.F(f, k) < 0 || mesh.F(f, k) >= mesh.numVertices())
         throwBadInput("MeshDistance: face " + std::to_string(f) + " refers to vertex " +
                       std::to_string(mesh.F(f, k)) + " of " + std::to_string(mesh.numVertices()));
-    const auto fi = sm.add_face(SurfaceMesh::Vertex_index(mesh.F(f, 0)),
-                                SurfaceMesh::Vertex_index(mesh.F(f, 1)),
-                                SurfaceMesh::Vertex_index(mesh.F(f, 2)));
-    if (fi == SurfaceMesh::null_face())
-      throwBadInput("MeshDistance: face " + std::to_string(f) +
-                    " makes the mesh non-manifold (run intakeMesh first)");
+    polys.push_back({static_cast<std::size_t>(mesh.F(f, 0)), static_cast<std::size_t>(mesh.F(f, 1)),
+                     static_cast<std::size_t>(mesh.F(f, 2))});
   }
+  // Splits vertices shared by several fans of faces (a raw scan's pinch), keeping the faces
+  // and their order, so face k of the tree is face k of `mesh`.
+  PMP::orient_polygon_soup(points, polys);
+  if (!PMP::is_polygon_soup_a_polygon_mesh(polys))
+    throwBadInput(
+        "MeshDistance: the " + std::to_string(mesh.numFaces()) +
+        " faces cannot form a polygon mesh (a face repeats a vertex, or an edge is shared "
+        "by three or more faces: run intakeMesh first)");
+  SurfaceMesh& sm = impl_->sm;
+  PMP::polygon_soup_to_polygon_mesh(points, polys, sm);
+  if (static_cast<int>(sm.number_of_faces()) != mesh.numFaces())
+    throwInternal("MeshDistance: the surface mesh lost faces");
   impl_->tree.insert(faces(sm).first, faces(sm).second, sm);
   impl_->tree.build();
   impl_->tree.accelerate_distance_queries();

@@ -6,14 +6,17 @@
 
 namespace skinbot::mesh {
 
-/// Unsigned and signed distance, closest point and inside test for one closed,
-/// outward-oriented triangle mesh (as intakeMesh returns). The mesh is copied; queries
-/// are const and thread-safe. Units are those of the mesh (metres in skinbot).
+/// Unsigned and signed distance, closest point and inside test for one closed triangle
+/// mesh: skinbot's one surface-distance class. Sign convention (as ImplicitShape's and
+/// ScalarGrid's): negative inside, positive outside. The mesh is copied; queries are const
+/// and thread-safe. Units are those of the mesh (metres in skinbot).
 class MeshDistance {
  public:
-  /// Builds the tree. mesh: #V by 3, #F by 3 (>= 1 face). The inside test assumes the
-  /// mesh is closed; on an open mesh it is not meaningful. Throws Error(kBadInput) on an
-  /// empty mesh or an out-of-range index.
+  /// Builds the tree. mesh: #V by 3, #F by 3 (>= 1 face); a vertex shared by several fans of
+  /// faces (a raw scan's pinch) is split, face orientation does not matter (the inside test
+  /// is ray parity). The inside test assumes the mesh is closed; on an open mesh it is not
+  /// meaningful. Throws Error(kBadInput) on an empty mesh, an out-of-range index, a face
+  /// repeating a vertex or an edge shared by three or more faces.
   explicit MeshDistance(const TriMesh& mesh);
   ~MeshDistance();
   MeshDistance(MeshDistance&&) noexcept;

@@ -1,7 +1,7 @@
-// skinbot's CGAL translation unit for triangle surfaces: isotropic remeshing
-// (mesh/remesh.h), mean-curvature-flow curve skeletons (mesh/curve_skeleton.h) and
-// AABB-tree distance queries (mesh/surface_distance.h). They share one file so CGAL's
-// heavy headers are compiled once (about a minute and 1.5 GB here).
+// skinbot's CGAL translation unit for reshaping triangle surfaces: isotropic remeshing
+// (mesh/remesh.h) and mean-curvature-flow curve skeletons (mesh/curve_skeleton.h). They
+// share one file so CGAL's heavy headers are compiled once. Distance queries are
+// mesh/mesh_distance.h (its own translation unit).
 #include "mesh/remesh.h"
 
 // The skeletonization's default sparse solver is Eigen's (CGAL enables it with this macro;
@@ -86,9 +86,6 @@ class ScopedArena {
 
 #define CGAL_ALLOCATOR(T) skinbot::mesh::detail::ArenaAllocator<T>
 
-#include <CGAL/AABB_face_graph_triangle_primitive.h>
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Mean_curvature_flow_skeletonization.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
@@ -97,7 +94,6 @@ class ScopedArena {
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
-#include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 
 #include <array>
@@ -107,7 +103,6 @@ class ScopedArena {
 
 #include "core/error.h"
 #include "mesh/curve_skeleton.h"
-#include "mesh/surface_distance.h"
 
 namespace skinbot::mesh {
 namespace {
@@ -245,46 +240,6 @@ CurveSkeleton meanCurvatureSkeleton(const TriMesh& mesh, const CurveSkeletonOpti
     ++e;
   }
   return out;
-}
-
-// ---------------------------------------------------------------- surface distance
-
-struct SurfaceDistance::Impl {
-  using Primitive = CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>;
-  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
-  SurfaceMesh sm;
-  Tree tree;
-  std::unique_ptr<CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel>> side;
-};
-
-SurfaceDistance::SurfaceDistance(const TriMesh& mesh) : impl_(std::make_unique<Impl>()) {
-  impl_->sm = toRepairedSurfaceMesh(mesh, "SurfaceDistance");
-  if (!CGAL::is_closed(impl_->sm))
-    throwBadInput("SurfaceDistance: the surface is not closed (inside tests need a closed mesh)");
-  impl_->tree.insert(faces(impl_->sm).first, faces(impl_->sm).second, impl_->sm);
-  impl_->tree.accelerate_distance_queries();
-  impl_->side = std::make_unique<CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel>>(impl_->tree);
-}
-SurfaceDistance::~SurfaceDistance() = default;
-SurfaceDistance::SurfaceDistance(SurfaceDistance&&) noexcept = default;
-SurfaceDistance& SurfaceDistance::operator=(SurfaceDistance&&) noexcept = default;
-
-double SurfaceDistance::distance(const Vec3& p) const {
-  return std::sqrt(impl_->tree.squared_distance(Point(p.x(), p.y(), p.z())));
-}
-
-bool SurfaceDistance::inside(const Vec3& p) const {
-  return (*impl_->side)(Point(p.x(), p.y(), p.z())) == CGAL::ON_BOUNDED_SIDE;
-}
-
-double SurfaceDistance::depth(const Vec3& p) const {
-  const double d = distance(p);
-  return inside(p) ? d : -d;
-}
-
-Vec3 SurfaceDistance::closestPoint(const Vec3& p) const {
-  const Point c = impl_->tree.closest_point(Point(p.x(), p.y(), p.z()));
-  return Vec3(c.x(), c.y(), c.z());
 }
 
 }  // namespace skinbot::mesh

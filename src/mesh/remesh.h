@@ -1,9 +1,8 @@
 #pragma once
 /// Isotropic remeshing of a triangle surface (CGAL Polygon Mesh Processing).
 ///
-/// Implemented in mesh/remesh.cpp, skinbot's one CGAL translation unit for surface
-/// meshes (it also holds mesh/curve_skeleton.h and mesh/surface_distance.h, so CGAL's
-/// headers are compiled once).
+/// Implemented in mesh/remesh.cpp, the CGAL translation unit for reshaping surfaces (it
+/// also holds mesh/curve_skeleton.h, so CGAL's headers are compiled once).
 #include "mesh/tri_mesh.h"
 
 namespace skinbot::mesh {

@@ -164,6 +164,60 @@ TEST(MeshDistance, BatchEqualsSingleForAnyThreadCount) {
   for (int i = 0; i < P.rows(); i += 97) EXPECT_EQ(one[i], md.signedDistance(P.row(i).transpose()));
 }
 
+TEST(MeshDistance, SignIsNegativeInsideWhateverTheFaceOrientation) {
+  // skinbot's one sign convention (as ImplicitShape and ScalarGrid): negative inside. The
+  // inside test is ray parity, so an inward-oriented copy of a closed mesh gives the same
+  // signs; the design stage relies on this for bodies it has not re-oriented.
+  const TriMesh out = icosphere(2);
+  TriMesh in = out;
+  in.F.col(1).swap(in.F.col(2));
+  ASSERT_LT(mesh::checkMesh(in).signed_volume_m3, 0);
+  const mesh::MeshDistance a(out), b(in);
+  const MatX3 P = randomPoints(1000, -1.5, 1.5, 6);
+  int inside = 0;
+  for (int i = 0; i < P.rows(); ++i) {
+    const Vec3 p = P.row(i).transpose();
+    EXPECT_NEAR(a.signedDistance(p), b.signedDistance(p), 1e-12) << p.transpose();
+    EXPECT_EQ(a.inside(p), b.inside(p)) << p.transpose();
+    EXPECT_EQ(a.signedDistance(p) < 0, a.inside(p)) << p.transpose();
+    inside += a.inside(p);
+  }
+  EXPECT_GT(inside, 50);
+  EXPECT_LT(a.signedDistance(Vec3::Zero()), -0.9);  // the centre, about one radius deep
+}
+
+TEST(MeshDistance, PinchedVertexIsSplitAndFacesKeepTheirIndices) {
+  // Two unit cubes sharing only the corner (1, 1, 1), as one vertex: a non-manifold vertex.
+  const TriMesh a = unitCube();
+  TriMesh m;
+  m.V.resize(15, 3);
+  // Vertex i >= 1 of the second cube is 7 + i; its corner 0 is (1, 1, 1), the first's vertex 7.
+  m.V.topRows(8) = a.V;
+  for (int i = 1; i < 8; ++i) m.V.row(7 + i) = a.V.row(i) + Eigen::RowVector3d(1, 1, 1);
+  m.F.resize(24, 3);
+  m.F.topRows(12) = a.F;
+  for (int f = 0; f < 12; ++f)
+    for (int k = 0; k < 3; ++k) m.F(12 + f, k) = a.F(f, k) == 0 ? 7 : 7 + a.F(f, k);
+  ASSERT_EQ(mesh::checkMesh(m).nonmanifold_vertices, 1);
+  const mesh::MeshDistance md(m);
+  EXPECT_NEAR(md.signedDistance(Vec3(0.5, 0.5, 0.4)), -0.4, 1e-12);
+  EXPECT_NEAR(md.signedDistance(Vec3(1.5, 1.6, 1.5)), -0.4, 1e-12);
+  EXPECT_NEAR(md.signedDistance(Vec3(1.5, 0.5, 0.5)), 0.5, 1e-12);
+  const MatX3 P = randomPoints(300, -0.5, 2.5, 8);
+  for (int i = 0; i < P.rows(); ++i) {
+    const Vec3 p = P.row(i).transpose();
+    int f = -1;
+    const Vec3 c = md.closestPoint(p, &f);
+    ASSERT_GE(f, 0);
+    ASSERT_LT(f, m.numFaces());
+    // The reported face of `m` holds the closest point: on its plane, within its box.
+    const Vec3 v0 = m.V.row(m.F(f, 0)), v1 = m.V.row(m.F(f, 1)), v2 = m.V.row(m.F(f, 2));
+    EXPECT_NEAR((v1 - v0).cross(v2 - v0).normalized().dot(c - v0), 0, 1e-12);
+    const Vec3 lo = v0.cwiseMin(v1).cwiseMin(v2), hi = v0.cwiseMax(v1).cwiseMax(v2);
+    EXPECT_TRUE((c.array() >= lo.array() - 1e-12).all() && (c.array() <= hi.array() + 1e-12).all());
+  }
+}
+
 TEST(MeshDistance, RejectsEmptyAndBadMeshes) {
   EXPECT_THROW(mesh::MeshDistance(TriMesh{}), Error);
   TriMesh bad = unitCube();
