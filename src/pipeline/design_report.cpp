@@ -17,13 +17,13 @@
 #include "design/skin_cross_section.h"
 #include "mesh/mesh_check.h"
 #include "pipeline/robot_summary.h"
-#include "report/cross_section_image.h"
-#include "report/design_scenes.h"
 #include "report/image.h"
 #include "report/pdf/pdf_writer.h"
 #include "report/plot/line_plot.h"
 #include "report/render/renderer.h"
-#include "report/robot_scene.h"
+#include "scenes/cross_section_image.h"
+#include "scenes/design_scenes.h"
+#include "scenes/robot_scene.h"
 
 namespace skinbot::pipeline {
 namespace fs = std::filesystem;
@@ -267,8 +267,8 @@ DesignReportSection renderDesignSection(const design::DesignedRobot& d, const js
       s["embedding_notes"] = r.embedding->notes;
       s["has_embedding_notes"] = true;
     }
-    s["image"] = render(report::skeletalLineScene(r, body, *d.skeletal_line), "skeletal_line");
-    s["fit_image"] = render(report::partsScene(d, skin), "skeleton_in_skin");
+    s["image"] = render(scenes::skeletalLineScene(r, body, *d.skeletal_line), "skeletal_line");
+    s["fit_image"] = render(scenes::partsScene(d, skin), "skeleton_in_skin");
     dd["skeletal_line"] = s;
   }
   {
@@ -321,11 +321,11 @@ DesignReportSection renderDesignSection(const design::DesignedRobot& d, const js
   auto addCut = [&](const std::string& name, const Vec3& p, const Vec3& n, const std::string& cap) {
     const design::CrossSection cs = design::crossSection(d.shell, p, n);
     if (cs.polygons.empty()) return;
-    report::CrossSectionImageOptions co;
+    scenes::CrossSectionImageOptions co;
     co.thickness_max_m = std::max(0.010, 1.25 * r.skin.foot_thickness_m);
     co.title = name;
     const std::string rel = "renders/cross_section_" + name + ".png";
-    report::writePng(out_dir / rel, report::drawCrossSection(cs, co));
+    report::writePng(out_dir / rel, scenes::drawCrossSection(cs, co));
     cuts.push_back({{"path", rel}, {"caption", cap}});
   };
   addCut("torso", r.links[0].midW(), Vec3::UnitX(),
@@ -357,11 +357,11 @@ DesignReportSection renderDesignSection(const design::DesignedRobot& d, const js
                    for (const auto& s : d.soles) n += static_cast<int>(s.vertices.size());
                    return n;
                  }()},
-                {"image", render(report::glueScene(d, skin), "glue_vertices")},
+                {"image", render(scenes::glueScene(d, skin), "glue_vertices")},
                 {"soles_image", [&] {
-                   const auto sc = report::solesScene(d, skin);
+                   const auto sc = scenes::solesScene(d, skin);
                    return render(sc, "sole_patches",
-                                 report::bottomCamera(report::render::sceneBounds(sc), aspect));
+                                 scenes::bottomCamera(report::render::sceneBounds(sc), aspect));
                  }()}};
   json mass = json::array();
   for (const auto& l : summary["link_mass_properties"])
@@ -420,7 +420,7 @@ DesignReportSection renderDesignSection(const design::DesignedRobot& d, const js
   dd["files"] = summary["files"];
   dd["has_files"] = summary.contains("files") && !summary["files"].empty();
   if (!dd.contains("skeletal_line"))
-    dd["fit_image"] = render(report::partsScene(d, skin), "skeleton_in_skin");
+    dd["fit_image"] = render(scenes::partsScene(d, skin), "skeleton_in_skin");
 
   DesignReportSection out;
   out.data = dd;

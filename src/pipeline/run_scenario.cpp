@@ -32,8 +32,8 @@
 #include "report/image.h"
 #include "report/pdf/pdf_writer.h"
 #include "report/render/renderer.h"
-#include "report/robot_scene.h"
 #include "report/video/video_writer.h"
+#include "scenes/robot_scene.h"
 
 namespace skinbot::pipeline {
 namespace fs = std::filesystem;
@@ -186,7 +186,7 @@ int runCommand(const RunArgs& args) {
 
   // ---- renders ----
   const auto body = std::make_shared<const TriMesh>(robot.body_mesh);
-  const report::render::Scene scene = report::restPoseScene(robot, body);
+  const report::render::Scene scene = scenes::restPoseScene(robot, body);
   std::unique_ptr<report::render::Renderer> renderer;
   json views = json::array();
   if (sc.output.renders || sc.output.video || sc.output.report) {

@@ -6,7 +6,7 @@
 #include "design/skin_cross_section.h"
 #include "report/image.h"
 
-namespace skinbot::report {
+namespace skinbot::scenes {
 
 struct CrossSectionImageOptions {
   int width = 1200, height = 800;  ///< pixels (> 64 each)
@@ -17,6 +17,7 @@ struct CrossSectionImageOptions {
 
 /// Draws `cut` fitted into the image with a margin (equal scale on both axes; plane axis u to
 /// the right, v up). Deterministic. Throws Error(kBadInput) for an empty cut or bad options.
-Image drawCrossSection(const design::CrossSection& cut, const CrossSectionImageOptions& options);
+report::Image drawCrossSection(const design::CrossSection& cut,
+                               const CrossSectionImageOptions& options);
 
-}  // namespace skinbot::report
+}  // namespace skinbot::scenes

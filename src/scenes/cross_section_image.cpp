@@ -1,4 +1,4 @@
-#include "report/cross_section_image.h"
+#include "scenes/cross_section_image.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,10 @@
 #include "core/error.h"
 #include "report/render/colormap.h"
 
-namespace skinbot::report {
+namespace skinbot::scenes {
+
+namespace render = report::render;
+using report::Image;
 
 namespace {
 
@@ -108,4 +111,4 @@ Image drawCrossSection(const design::CrossSection& cut, const CrossSectionImageO
   return out;
 }
 
-}  // namespace skinbot::report
+}  // namespace skinbot::scenes

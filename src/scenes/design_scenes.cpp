@@ -1,9 +1,11 @@
-#include "report/design_scenes.h"
+#include "scenes/design_scenes.h"
 
 #include <algorithm>
 #include <array>
 
-namespace skinbot::report {
+namespace skinbot::scenes {
+
+namespace render = report::render;
 
 namespace {
 
@@ -149,4 +151,4 @@ render::Camera bottomCamera(const render::Box3& b, double aspect) {
   return c;
 }
 
-}  // namespace skinbot::report
+}  // namespace skinbot::scenes

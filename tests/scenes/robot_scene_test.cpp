@@ -1,6 +1,8 @@
 // Golden renders of the built-in robots: the renderer, the robot scene and the robots' data
 // (skeleton, body meshes) together. Regenerate with SKINBOT_UPDATE_GOLDEN=1
 // (docs/golden_images.md).
+#include "scenes/robot_scene.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -8,7 +10,6 @@
 
 #include "design/robot_spec.h"
 #include "report/render/renderer.h"
-#include "report/robot_scene.h"
 #include "support/golden.h"
 
 using namespace skinbot;
@@ -21,7 +22,7 @@ TEST_P(RobotGolden, PerspectiveRenderMatchesTheGoldenImage) {
   const design::RobotSpec robot =
       design::loadRobot(fs::path(SKINBOT_SOURCE_DIR) / "robots" / name / "robot.toml");
   const auto body = std::make_shared<const TriMesh>(robot.body_mesh);
-  const report::render::Scene scene = report::restPoseScene(robot, body);
+  const report::render::Scene scene = scenes::restPoseScene(robot, body);
   report::render::RenderOptions ro;
   ro.width = 480;
   ro.height = 270;

@@ -1,9 +1,11 @@
-#include "report/robot_scene.h"
+#include "scenes/robot_scene.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace skinbot::report {
+namespace skinbot::scenes {
+
+namespace render = report::render;
 
 render::Scene restPoseScene(const design::RobotSpec& robot, std::shared_ptr<const TriMesh> body,
                             const RobotSceneOptions& opt) {
@@ -43,4 +45,4 @@ render::Scene restPoseScene(const design::RobotSpec& robot, std::shared_ptr<cons
   return scene;
 }
 
-}  // namespace skinbot::report
+}  // namespace skinbot::scenes

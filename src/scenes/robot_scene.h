@@ -5,7 +5,7 @@
 #include "design/robot_spec.h"
 #include "report/render/scene.h"
 
-namespace skinbot::report {
+namespace skinbot::scenes {
 
 struct RobotSceneOptions {
   double skin_opacity = 0.38;  ///< [0, 1]; 1 hides the skeleton
@@ -17,7 +17,8 @@ struct RobotSceneOptions {
 
 /// The robot in its rest pose: body mesh (shared, not copied) and one capsule per printed
 /// link segment, a sphere per motor joint. Ground grid sized to the robot.
-render::Scene restPoseScene(const design::RobotSpec& robot, std::shared_ptr<const TriMesh> body,
-                            const RobotSceneOptions& options = {});
+report::render::Scene restPoseScene(const design::RobotSpec& robot,
+                                    std::shared_ptr<const TriMesh> body,
+                                    const RobotSceneOptions& options = {});
 
-}  // namespace skinbot::report
+}  // namespace skinbot::scenes
