@@ -26,7 +26,7 @@ endif()
 
 # ---- package config so another project can find_package(skinbot) ----
 include(CMakePackageConfigHelpers)
-install(TARGETS skinbot_lib skinbot EXPORT skinbotTargets
+install(TARGETS skinbot_lib ${SKINBOT_LAYER_LIBRARIES} skinbot EXPORT skinbotTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}

@@ -1,34 +1,86 @@
-# libskinbot: every .cpp under src/ except the command line.
-# Sources are globbed per stage folder so a new algorithm file pair needs no CMake edit.
-file(GLOB_RECURSE SKINBOT_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/mesh/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/design/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/physics/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/motion/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/report/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp)
+# One shared library per layer (src/layers.txt: the order and what each layer builds on), each
+# linked to exactly the layers it names there, and the skinbot command on top.
+#
+# Shared, not static: every libskinbot_<layer>.so is linked with --no-undefined, so a layer that
+# calls into a layer it does not build on fails at link time (a static archive would not notice
+# until the final executable). The include direction is checked by the layering test
+# (tests/layering). Sources are globbed per layer folder, so a new file pair needs no CMake edit.
+# Heavy third-party libraries attach privately to the one layer that uses them.
 
 configure_file(core/build_config.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/build_config.h @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/layers.txt)
 
-add_library(skinbot_lib SHARED ${SKINBOT_SOURCES})
-set_target_properties(skinbot_lib PROPERTIES OUTPUT_NAME skinbot EXPORT_NAME skinbot)
+# ---- what each layer uses besides other layers ----
+set(SKINBOT_PUBLIC_DEPS_core Eigen3::Eigen)
+set(SKINBOT_PRIVATE_DEPS_mesh CGAL::CGAL Threads::Threads)
+set(SKINBOT_PRIVATE_DEPS_physics skinbot_cholmod Threads::Threads)
+set(SKINBOT_PRIVATE_DEPS_io tomlplusplus::tomlplusplus)
+set(SKINBOT_PUBLIC_DEPS_report nlohmann_json::nlohmann_json)
+set(SKINBOT_PRIVATE_DEPS_report PkgConfig::OSMESA skinbot_opencv skinbot_hpdf)
+set(SKINBOT_PRIVATE_INCLUDES_report ${MUSTACHE_INCLUDE_DIR})
+set(SKINBOT_PRIVATE_DEPS_design CGAL::CGAL nlohmann_json::nlohmann_json)
+set(SKINBOT_PRIVATE_DEPS_motion PkgConfig::IPOPT)  # the space-time adapter (motion issue)
+set(SKINBOT_PRIVATE_DEPS_scenes skinbot_opencv)
+set(SKINBOT_PUBLIC_DEPS_pipeline nlohmann_json::nlohmann_json)
+set(SKINBOT_PRIVATE_INCLUDES_cli ${CLI11_INCLUDE_DIR})
+
+# ---- the layers, bottom to top ----
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/layers.txt layer_lines REGEX "^[a-z]")
+set(SKINBOT_LAYER_LIBRARIES)
+foreach(line IN LISTS layer_lines)
+  string(REGEX REPLACE "[ \t]+" ";" fields "${line}")
+  list(POP_FRONT fields layer)
+  set(layer_deps)
+  foreach(dep IN LISTS fields)
+    if(NOT TARGET skinbot_${dep})
+      message(FATAL_ERROR "src/layers.txt: layer '${layer}' builds on '${dep}', "
+                          "which is not a layer on an earlier line")
+    endif()
+    list(APPEND layer_deps skinbot_${dep})
+  endforeach()
+  file(GLOB_RECURSE layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
+
+  if(layer STREQUAL "cli")
+    # The top layer is the command itself.
+    add_executable(skinbot ${layer_sources})
+    target_link_libraries(skinbot PRIVATE ${layer_deps})
+    target_include_directories(skinbot PRIVATE ${SKINBOT_PRIVATE_INCLUDES_cli})
+    target_compile_options(skinbot PRIVATE -Wall -Wextra -Wno-unused-parameter)
+    # Exported as skinbot::command (skinbot::skinbot is the library umbrella).
+    set_target_properties(skinbot PROPERTIES EXPORT_NAME command
+                          INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+    continue()
+  endif()
+
+  if(NOT layer_sources)
+    # A layer with no code yet (motion, until the motion issue): a name to build on.
+    add_library(skinbot_${layer} INTERFACE)
+    target_link_libraries(skinbot_${layer} INTERFACE ${layer_deps})
+  else()
+    add_library(skinbot_${layer} SHARED ${layer_sources})
+    target_link_libraries(skinbot_${layer}
+      PUBLIC ${layer_deps} ${SKINBOT_PUBLIC_DEPS_${layer}}
+      PRIVATE ${SKINBOT_PRIVATE_DEPS_${layer}})
+    target_include_directories(skinbot_${layer} PRIVATE ${SKINBOT_PRIVATE_INCLUDES_${layer}})
+    target_compile_options(skinbot_${layer} PRIVATE -Wall -Wextra -Wno-unused-parameter)
+    target_link_options(skinbot_${layer} PRIVATE -Wl,--no-undefined)
+    set_target_properties(skinbot_${layer} PROPERTIES INSTALL_RPATH "$ORIGIN")
+  endif()
+  if(layer STREQUAL "core")
+    # One include root for every layer: #include "<layer>/<file>.h".
+    target_include_directories(skinbot_core PUBLIC
+      $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+      $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/skinbot>)
+  endif()
+  set_target_properties(skinbot_${layer} PROPERTIES EXPORT_NAME ${layer})
+  add_library(skinbot::${layer} ALIAS skinbot_${layer})
+  list(APPEND SKINBOT_LAYER_LIBRARIES skinbot_${layer})
+endforeach()
+set(SKINBOT_LAYER_LIBRARIES ${SKINBOT_LAYER_LIBRARIES} PARENT_SCOPE)
+
+# The umbrella: every layer (tests, benchmarks and other projects link this one).
+add_library(skinbot_lib INTERFACE)
+target_link_libraries(skinbot_lib INTERFACE ${SKINBOT_LAYER_LIBRARIES})
+set_target_properties(skinbot_lib PROPERTIES EXPORT_NAME skinbot)
 add_library(skinbot::skinbot ALIAS skinbot_lib)
-target_include_directories(skinbot_lib PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/skinbot>)
-target_compile_options(skinbot_lib PRIVATE -Wall -Wextra -Wno-unused-parameter)
-target_link_options(skinbot_lib PRIVATE -Wl,--no-undefined)
-target_link_libraries(skinbot_lib
-  PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE PkgConfig::IPOPT skinbot_cholmod PkgConfig::OSMESA
-          skinbot_opencv skinbot_hpdf CGAL::CGAL tomlplusplus::tomlplusplus
-)
-target_link_libraries(skinbot_lib PUBLIC nlohmann_json::nlohmann_json)
-target_include_directories(skinbot_lib PRIVATE ${CLI11_INCLUDE_DIR} ${MUSTACHE_INCLUDE_DIR})
-
-add_executable(skinbot cli/main.cpp)
-target_link_libraries(skinbot PRIVATE skinbot_lib)
-target_include_directories(skinbot PRIVATE ${CLI11_INCLUDE_DIR})
