@@ -1,4 +1,8 @@
-# One GoogleTest executable per top-level tests/ folder (tests mirror src/).
+# One GoogleTest executable per top-level tests/ folder; the files below it mirror src/ path for
+# path (tests/physics/fem/neo_hookean_test.cpp tests src/physics/fem/neo_hookean.cpp), and
+# tests/pipeline runs the commands end to end. Fixtures (*.h) sit next to their tests and are
+# included from tests/ ("physics/coupling/leg_fixture.h"); tests/<folder>/deps.cmake adds what
+# one folder's executables need besides skinbot_lib.
 # Files named *_heavy_test.cpp go into a second executable per folder, labelled "heavy":
 # they run at a reduced default size in CI and at full size with SKINBOT_FULL=1.
 include(GoogleTest)

@@ -16,7 +16,7 @@
 #include "physics/multibody/forward_kinematics.h"
 #include "physics/multibody/mass_matrix.h"
 #include "physics/multibody/semi_implicit_step.h"
-#include "physics/multibody_test_models.h"
+#include "physics/multibody/test_models.h"
 
 #ifdef SKINBOT_BENCH_HAVE_MUJOCO
 #include <mujoco/mujoco.h>

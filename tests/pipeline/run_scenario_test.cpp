@@ -2,7 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -10,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "cli/cli_util.h"
+#include "pipeline/cli_util.h"
 
 namespace fs = std::filesystem;
 

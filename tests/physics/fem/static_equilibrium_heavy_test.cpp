@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "fem_cantilever_common.h"
+#include "physics/fem/cantilever_fixture.h"
 
 using namespace skinbot;
 

@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "core/error.h"
-#include "multibody_test_models.h"
 #include "physics/multibody/bias_forces.h"
 #include "physics/multibody/center_of_mass.h"
 #include "physics/multibody/data.h"
@@ -20,6 +19,7 @@
 #include "physics/multibody/link_jacobian.h"
 #include "physics/multibody/mass_matrix.h"
 #include "physics/multibody/momentum.h"
+#include "physics/multibody/test_models.h"
 #include "physics/multibody/tree_ldlt.h"
 
 using namespace skinbot;

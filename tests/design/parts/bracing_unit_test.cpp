@@ -1,5 +1,7 @@
 // Bracing units (design/parts/bracing_unit.h): on a synthetic capsule skin around one link
 // and on the beetle's real skin; then the beetle's masses, bill of materials and STL files.
+#include "design/parts/bracing_unit.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -13,16 +15,15 @@
 #include "core/error.h"
 #include "design/glue_vertices.h"
 #include "design/parts/bill_of_materials.h"
-#include "design/parts/bracing_unit.h"
 #include "design/parts/fabrication_parts.h"
 #include "design/parts/link_mass.h"
 #include "design/parts/link_part.h"
+#include "design/skin_fixture.h"
 #include "io/atomic_file.h"
 #include "io/mesh_io.h"
 #include "mesh/mesh_check.h"
 #include "mesh/mesh_primitives.h"
 #include "mesh/winding_number.h"
-#include "skin_fixture.h"
 
 using namespace skinbot;
 

@@ -1,12 +1,13 @@
 // Properties of the two-way coupled step (skeleton + neo-Hookean skin + ground contact).
+#include "physics/coupling/coupled_step.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "physics/coupling/coupled_step.h"
-#include "physics/coupling_leg_fixture.h"
+#include "physics/coupling/leg_fixture.h"
 #include "physics/fem/incremental_potential.h"
 #include "physics/multibody/bias_forces.h"
 #include "physics/multibody/forward_kinematics.h"

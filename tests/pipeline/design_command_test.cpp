@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/cli_util.h"
+#include "pipeline/cli_util.h"
 
 namespace fs = std::filesystem;
 
@@ -72,7 +72,8 @@ void addGridCube(Obj& o, double x0, double s, int n, int skip_face = -1) {
 
 /// A robot file: the beetle's, with its body mesh replaced by `mesh` (no implicit shape).
 fs::path robotWithMesh(const fs::path& dir, const std::string& mesh_text) {
-  std::string robot = skinbot::test::readText(fs::path(SKINBOT_SOURCE_DIR) / "robots/beetle/robot.toml");
+  std::string robot =
+      skinbot::test::readText(fs::path(SKINBOT_SOURCE_DIR) / "robots/beetle/robot.toml");
   robot.replace(robot.find("shape = \"shape.toml\"\n"), 21, "");
   std::ofstream(dir / "robot.toml") << robot;
   std::ofstream(dir / "body.obj") << mesh_text;

@@ -4,8 +4,8 @@
 
 #include <cstdio>
 
-#include "fem_cantilever_common.h"
 #include "physics/fem/backward_euler.h"
+#include "physics/fem/cantilever_fixture.h"
 
 using namespace skinbot;
 using namespace skinbot::physics::fem;

@@ -11,7 +11,6 @@
 #include <random>
 #include <vector>
 
-#include "multibody_test_models.h"
 #include "physics/multibody/bias_forces.h"
 #include "physics/multibody/center_of_mass.h"
 #include "physics/multibody/data.h"
@@ -25,6 +24,7 @@
 #include "physics/multibody/mass_matrix.h"
 #include "physics/multibody/momentum.h"
 #include "physics/multibody/semi_implicit_step.h"
+#include "physics/multibody/test_models.h"
 
 extern "C" void* __libc_malloc(std::size_t size);
 

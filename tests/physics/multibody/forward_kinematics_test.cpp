@@ -1,5 +1,7 @@
 // Kinematics of physics/multibody: forward kinematics, link and COM Jacobians (finite
 // differences through integrate), integrate/difference on the manifold, model validation.
+#include "physics/multibody/forward_kinematics.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -8,12 +10,11 @@
 #include <string>
 
 #include "core/error.h"
-#include "multibody_test_models.h"
 #include "physics/multibody/center_of_mass.h"
 #include "physics/multibody/data.h"
-#include "physics/multibody/forward_kinematics.h"
 #include "physics/multibody/integrate.h"
 #include "physics/multibody/link_jacobian.h"
+#include "physics/multibody/test_models.h"
 
 using namespace skinbot;
 using namespace skinbot::physics::multibody;

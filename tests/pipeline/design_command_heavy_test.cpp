@@ -13,7 +13,7 @@
 #include <sstream>
 #include <string>
 
-#include "cli/cli_util.h"
+#include "pipeline/cli_util.h"
 #include "io/mesh_io.h"
 #include "mesh/mesh_check.h"
 

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "cli/cli_util.h"
+#include "pipeline/cli_util.h"
 
 namespace fs = std::filesystem;
 

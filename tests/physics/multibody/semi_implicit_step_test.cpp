@@ -2,6 +2,8 @@
 // exact free fall, unconditional stability of implicit damping, and conservation of momentum
 // and energy of a free-floating robot (first-order drift of the semi-implicit scheme, and an
 // RK4 reference that shows the continuous dynamics conserve them to round-off).
+#include "physics/multibody/semi_implicit_step.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -10,7 +12,6 @@
 #include <vector>
 
 #include "core/error.h"
-#include "multibody_test_models.h"
 #include "physics/multibody/bias_forces.h"
 #include "physics/multibody/data.h"
 #include "physics/multibody/energy.h"
@@ -18,7 +19,7 @@
 #include "physics/multibody/integrate.h"
 #include "physics/multibody/mass_matrix.h"
 #include "physics/multibody/momentum.h"
-#include "physics/multibody/semi_implicit_step.h"
+#include "physics/multibody/test_models.h"
 
 using namespace skinbot;
 using namespace skinbot::physics::multibody;

@@ -1,5 +1,5 @@
 #pragma once
-// Shared cantilever fixture for fem_cantilever_test.cpp and fem_cantilever_heavy_test.cpp.
+// Shared cantilever fixture for static_equilibrium_test.cpp and static_equilibrium_heavy_test.cpp.
 #include <cmath>
 #include <vector>
 

@@ -15,11 +15,11 @@
 #include <vector>
 
 #include "io/urdf_writer.h"
-#include "multibody_test_models.h"
 #include "physics/multibody/bias_forces.h"
 #include "physics/multibody/data.h"
 #include "physics/multibody/mass_matrix.h"
 #include "physics/multibody/semi_implicit_step.h"
+#include "physics/multibody/test_models.h"
 
 using namespace skinbot;
 using namespace skinbot::physics::multibody;

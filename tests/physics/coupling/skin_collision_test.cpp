@@ -1,5 +1,7 @@
 // Skin-bracing (capsule) and skin self-collision penalties in the coupled step: derivatives by
 // finite differences in skin positions and q, expulsion, momentum, two sheets kept apart.
+#include "physics/coupling/skin_collision.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -9,8 +11,7 @@
 
 #include "mesh/tet_box.h"
 #include "physics/coupling/coupled_step.h"
-#include "physics/coupling/skin_collision.h"
-#include "physics/coupling_leg_fixture.h"
+#include "physics/coupling/leg_fixture.h"
 #include "physics/multibody/forward_kinematics.h"
 #include "physics/multibody/integrate.h"
 

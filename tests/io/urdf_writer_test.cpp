@@ -1,6 +1,8 @@
 // io::toUrdf: the text parses as XML (expat, an independent parser), carries the model's links,
 // joints and inertias exactly, and its roll-pitch-yaw angles reproduce R_PJ to 1e-12, also at
 // and near gimbal lock. MuJoCo's acceptance of the file is checked in multibody_mujoco_test.
+#include "io/urdf_writer.h"
+
 #include <expat.h>
 #include <gtest/gtest.h>
 
@@ -14,8 +16,7 @@
 #include <vector>
 
 #include "core/error.h"
-#include "io/urdf_writer.h"
-#include "multibody_test_models.h"
+#include "physics/multibody/test_models.h"
 
 using namespace skinbot;
 using namespace skinbot::multibody_test;
