@@ -1,11 +1,13 @@
 #pragma once
-// Helpers of the end-to-end tests: run the skinbot binary, make a fresh temporary directory.
+// Helpers of the end-to-end tests of the commands (tests/pipeline, tests/cli): run the skinbot
+// binary, make a fresh temporary directory, read and write files, a small scenario.
 #include <sys/wait.h>
 
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -27,9 +29,12 @@ inline CliResult runSkinbot(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
-/// An empty directory <tmp>/skinbot_cli_<name>.
+/// An empty directory <tmp>/skinbot_cli_<name>_<build>; <build> (a hash of the binary's path)
+/// keeps the test runs of several checkouts on one machine apart.
 inline std::filesystem::path freshCliDir(const std::string& name) {
-  const std::filesystem::path d = std::filesystem::temp_directory_path() / ("skinbot_cli_" + name);
+  const std::string build = std::to_string(std::hash<std::string>{}(SKINBOT_BINARY) % 1000000);
+  const std::filesystem::path d =
+      std::filesystem::temp_directory_path() / ("skinbot_cli_" + name + "_" + build);
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
@@ -41,6 +46,33 @@ inline std::string readText(const std::filesystem::path& p) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+/// Runs a shell command; returns its stdout and stderr together.
+inline std::string shellOutput(const std::string& cmd) {
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  pclose(p);
+  return out;
+}
+
+/// Writes `text` to the file `p` (replacing it).
+inline void writeText(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+}
+
+/// A small scenario for `robot` (low resolution, 2 s video) so a test stays quick; the design
+/// stage is off unless `design` says otherwise (its own end-to-end tests are in
+/// design_command_test); `extra_output` goes into [output].
+inline std::string smallRunScenario(const std::string& robot, const std::string& extra_output = "",
+                                    const std::string& design = "enabled = false\n") {
+  return "[scenario]\nname = \"small\"\nrobot = \"" + robot +
+         "\"\n[motion]\ngait = \"walk\"\nspeed_m_s = 0.05\n[output]\nwidth_px = 320\nheight_px = "
+         "180\n"
+         "video_s = 2.0\nfps = 15\n" +
+         extra_output + "[design]\n" + design;
 }
 
 }  // namespace skinbot::test

@@ -1,13 +1,13 @@
-// End-to-end tests of the skinbot command: exit codes, run directory, bad input.
+// `skinbot run` end to end (src/pipeline/run_scenario.cpp): the run directory, determinism,
+// and bad input (exit 2, the key named, nothing written).
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
 
 #include "pipeline/cli_util.h"
 
@@ -17,42 +17,15 @@ namespace {
 
 using Result = skinbot::test::CliResult;
 Result run(const std::string& args) { return skinbot::test::runSkinbot(args); }
-
-std::string shell(const std::string& cmd) {
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  pclose(p);
-  return out;
-}
-
+std::string shell(const std::string& cmd) { return skinbot::test::shellOutput(cmd); }
 fs::path freshDir(const std::string& name) { return skinbot::test::freshCliDir(name); }
-
-void write(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
-
-/// A small beetle scenario (low resolution, 2 s video) so the test stays quick; the design
-/// stage is off unless `design` says otherwise (its own end-to-end tests are in
-/// design_cli_test).
+void write(const fs::path& p, const std::string& s) { skinbot::test::writeText(p, s); }
 std::string smallScenario(const std::string& robot, const std::string& extra_output = "",
                           const std::string& design = "enabled = false\n") {
-  return "[scenario]\nname = \"small\"\nrobot = \"" + robot +
-         "\"\n[motion]\ngait = \"walk\"\nspeed_m_s = 0.05\n[output]\nwidth_px = 320\nheight_px = "
-         "180\n"
-         "video_s = 2.0\nfps = 15\n" +
-         extra_output + "[design]\n" + design;
+  return skinbot::test::smallRunScenario(robot, extra_output, design);
 }
 
 }  // namespace
-
-TEST(Cli, HelpAndUnknownCommand) {
-  Result r = run("--help");
-  EXPECT_EQ(r.code, 0);
-  EXPECT_NE(r.output.find("run"), std::string::npos);
-  EXPECT_NE(r.output.find("imgdiff"), std::string::npos);
-  EXPECT_EQ(run("run --help").code, 0);
-  EXPECT_EQ(run("frobnicate").code, 2);
-}
 
 TEST(Cli, RunWritesACompleteRunDirectory) {
   const fs::path d = freshDir("run");
@@ -160,104 +133,5 @@ TEST(Cli, UnknownKeyAndMissingMeshExitTwoAndWriteNothing) {
   r = run("run " + (d / "s.toml").string() + " --out " + (d / "out").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("no_such_body.obj"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(d / "out"));
-}
-
-TEST(Cli, CheckMeshAndShapeCommands) {
-  const fs::path d = freshDir("mesh");
-  Result r =
-      run("check-mesh " + (fs::path(SKINBOT_SOURCE_DIR) / "robots/beetle/body.obj").string());
-  EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("watertight"), std::string::npos);
-  write(d / "open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-  r = run("check-mesh " + (d / "open.obj").string());
-  EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.output.find("open boundary of 3 edges"), std::string::npos) << r.output;
-  r = run("shape beetle --out " + (d / "b.obj").string());
-  EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_TRUE(fs::exists(d / "b.obj"));
-}
-
-TEST(Cli, ImgdiffExitCodes) {
-  const fs::path d = freshDir("imgdiff");
-  write(d / "s.toml", smallScenario("beetle", "video = false\nreport = false\n"));
-  ASSERT_EQ(run("run " + (d / "s.toml").string() + " --out " + (d / "a").string()).code, 0);
-  const std::string png = (d / "a/renders/front.png").string();
-  EXPECT_EQ(run("imgdiff " + png + " " + png).code, 0);
-  EXPECT_EQ(run("imgdiff " + png + " " + (d / "missing.png").string()).code, 2);
-  EXPECT_EQ(run("imgdiff " + png + " " + (d / "a/renders/top.png").string() + " --out " +
-                (d / "diff").string())
-                .code,
-            1);
-  EXPECT_TRUE(fs::exists(d / "diff/diff.png"));
-  EXPECT_TRUE(fs::exists(d / "diff/index.html"));
-  EXPECT_EQ(run("imgdiff " + png + " " + png + " --tolerance bogus").code, 2);
-}
-
-TEST(Cli, UrdfCommandWritesTheSkeleton) {
-  const fs::path d = freshDir("urdf");
-  const Result r = run("urdf lizard --out " + (d / "lizard.urdf").string());
-  ASSERT_EQ(r.code, 0) << r.output;
-  std::ifstream in(d / "lizard.urdf");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string u = ss.str();
-  size_t joints = 0;
-  for (size_t p = u.find("<joint "); p != std::string::npos; p = u.find("<joint ", p + 1)) ++joints;
-  EXPECT_EQ(joints, 17u);
-}
-
-TEST(Cli, SimulateWritesFramesVideoAndSummary) {
-  const fs::path d = freshDir("simulate");
-  write(d / "s.toml",
-        "[scenario]\nname = \"stand\"\nrobot = \"beetle\"\n[motion]\ngait = \"stand\"\ntimestep_s "
-        "= 0.005\n"
-        "[simulation]\nduration_s = 0.05\ndrive = \"servo\"\nskin_vertices = 1200\n"
-        "[output]\nwidth_px = 320\nheight_px = 180\nfps = 50\n");
-  const Result r = run("simulate " + (d / "s.toml").string() + " --out " + (d / "out").string());
-  ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* f :
-       {"summary.json", "frames.csv", "skin_positions.bin", "video/simulation.mp4", "report.pdf"})
-    EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
-  std::ifstream in(d / "out/summary.json");
-  const nlohmann::json s = nlohmann::json::parse(in);
-  EXPECT_EQ(s["steps"], 10);
-  for (const char* k :
-       {"step_time_ms_median", "glue_violation_max_m", "penetration_max_m", "energy_j"})
-    EXPECT_TRUE(s[k].is_number()) << k;
-  EXPECT_LT(s["glue_violation_max_m"].get<double>(), 1e-6);
-  EXPECT_LT(s["penetration_max_m"].get<double>(), 1e-3);
-  EXPECT_LE(s["torque_max_nm"].get<double>(), 1.96 + 1e-9);
-  // Standing still: the ground carries the weight.
-  EXPECT_NEAR(s["contact_normal_force_final_n"].get<double>(), s["weight_n"].get<double>(),
-              0.05 * s["weight_n"].get<double>());
-}
-
-TEST(Cli, SimulateWithoutGravityOrContactReportsMomentumDrift) {
-  const fs::path d = freshDir("simulate_free");
-  write(d / "s.toml",
-        "[scenario]\nname = \"free\"\nrobot = \"beetle\"\n[motion]\ntimestep_s = 0.005\n"
-        "[simulation]\nduration_s = 0.05\ndrive = \"torque\"\nskin_vertices = 1200\ngravity = "
-        "false\ncontact = false\n"
-        "skin_damping_per_s = 0.0\n"  // mass-proportional damping would damp the translation itself
-
-        "initial_velocity = [0.1, 0.0, 0.05, 0.0, 0.0, 0.3, 0,0,0,0,0,0,0,0,0,0,0,0]\n"
-        "[output]\nvideo = false\nreport = false\n");
-  const Result r = run("simulate " + (d / "s.toml").string() + " --out " + (d / "out").string());
-  ASSERT_EQ(r.code, 0) << r.output;
-  std::ifstream in(d / "out/summary.json");
-  const nlohmann::json s = nlohmann::json::parse(in);
-  ASSERT_TRUE(s.contains("momentum_drift_rel"));
-  EXPECT_LT(s["momentum_drift_rel"].get<double>(), 1e-3);
-}
-
-TEST(Cli, SimulateRejectsABadTargetsFile) {
-  const fs::path d = freshDir("simulate_bad");
-  write(d / "t.csv", "time_s,front_left_knee,no_such_joint\n0,0,0\n");
-  write(d / "s.toml",
-        "[scenario]\nname = \"bad\"\nrobot = \"beetle\"\n[simulation]\ntargets = \"t.csv\"\n");
-  const Result r = run("simulate " + (d / "s.toml").string() + " --out " + (d / "out").string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("no_such_joint"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d / "out"));
 }
