@@ -43,4 +43,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/skinbotConfigVersio
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/skinbotConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/skinbotConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/skinbot)
-install(DIRECTORY robots report_templates DESTINATION ${CMAKE_INSTALL_DATADIR}/skinbot)
+# robots/cow holds a third-party mesh of unknown licence (robots/cow/ORIGIN.md): it is for tests
+# and stays out of any installed package.
+install(DIRECTORY robots report_templates DESTINATION ${CMAKE_INSTALL_DATADIR}/skinbot
+        REGEX "/robots/cow$" EXCLUDE)

@@ -123,7 +123,6 @@ TEST(SkeletalLine, LizardHasFourLimbsHeadAndTail) {
 }
 
 TEST(SkeletalLine, CowFromAThirdPartyMesh) {
-  if (!fs::exists(test::cowMeshPath())) GTEST_SKIP() << "no " << test::cowMeshPath();
   // The raw mesh has a non-manifold vertex (Euler characteristic 1); the remesher splits
   // it (orient_polygon_soup duplicates a vertex shared by two fans of faces).
   const Case& c = skeletonOf("cow");
@@ -192,7 +191,6 @@ TEST(Remesh, FaceCountAndAWatertightResult) {
 }
 
 TEST(Remesh, SplitsTheCowsNonManifoldVertex) {
-  if (!fs::exists(test::cowMeshPath())) GTEST_SKIP() << "no " << test::cowMeshPath();
   const TriMesh cow = test::cowInWorldFrame();
   ASSERT_EQ(mesh::checkMesh(cow).euler_characteristic, 1);
   const double edge = 0.01;

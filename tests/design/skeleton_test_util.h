@@ -64,9 +64,9 @@ inline double distanceToMesh(const TriMesh& m, const Vec3& p) {
   return std::sqrt(best);
 }
 
+/// The third-party cow mesh, kept in the repository (robots/cow/ORIGIN.md).
 inline std::filesystem::path cowMeshPath() {
-  return std::filesystem::path(SKINBOT_SOURCE_DIR) / ".." / "shared" / "data" / "meshes" /
-         "cow.obj";
+  return std::filesystem::path(SKINBOT_SOURCE_DIR) / "robots" / "cow" / "cow.obj";
 }
 
 /// The cow in the robot's world frame, placed by hand (the intake stage will do this):

@@ -183,8 +183,6 @@ TEST(TemplateEmbedding, BeetleRobotFileWithEmbedAuto) {
 }
 
 TEST(TemplateEmbedding, CowRobotLoadsWithEveryLinkInsideItsBody) {
-  if (!fs::exists(kRobots / "cow" / "robot.toml") || !fs::exists(test::cowMeshPath()))
-    GTEST_SKIP() << "no cow mesh at " << test::cowMeshPath();
   const design::RobotSpec r = design::loadRobot(kRobots / "cow" / "robot.toml");
   ASSERT_TRUE(r.embedding.has_value());
   std::printf(

@@ -100,9 +100,7 @@ TEST(MeshIo, ErrorsNameTheFileAndTheProblem) {
 }
 
 TEST(MeshIo, ReadsTheThirdPartyCowMesh) {
-  const fs::path cow =
-      fs::path(SKINBOT_SOURCE_DIR) / ".." / "shared" / "data" / "meshes" / "cow.obj";
-  if (!fs::exists(cow)) GTEST_SKIP() << "shared/data not present beside the checkout";
+  const fs::path cow = fs::path(SKINBOT_SOURCE_DIR) / "robots" / "cow" / "cow.obj";  // ORIGIN.md
   const TriMesh m = io::readMesh(cow, 0.045);
   EXPECT_EQ(m.numVertices(), 2903);
   EXPECT_EQ(m.numFaces(), 5804);

@@ -204,9 +204,7 @@ TEST(MeshDistance, Throughput) {
 }
 
 TEST(MeshDistance, CowThroughput) {
-  std::string path = SKINBOT_SOURCE_DIR "/../shared/data/meshes/cow.obj";
-  if (!std::filesystem::exists(path)) path = SKINBOT_SOURCE_DIR "/../../shared/data/meshes/cow.obj";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no cow.obj";
+  const std::string path = SKINBOT_SOURCE_DIR "/robots/cow/cow.obj";  // robots/cow/ORIGIN.md
   TriMesh cow = io::readMesh(path);
   mesh::intakeMesh(cow, mesh::IntakeOptions{}, path);
   const auto t0 = std::chrono::steady_clock::now();

@@ -12,13 +12,8 @@
 using namespace skinbot;
 
 namespace {
-/// The shared data folder sits beside the checkout (/work/main -> /work/shared) or two
-/// levels up for a worktree (/work/wt/NAME -> /work/shared).
-std::string cowPath() {
-  const std::string near = SKINBOT_SOURCE_DIR "/../shared/data/meshes/cow.obj";
-  if (std::filesystem::exists(near)) return near;
-  return SKINBOT_SOURCE_DIR "/../../shared/data/meshes/cow.obj";
-}
+/// The third-party cow mesh, kept in the repository (robots/cow/ORIGIN.md).
+std::string cowPath() { return SKINBOT_SOURCE_DIR "/robots/cow/cow.obj"; }
 
 TriMesh tetrahedron() {
   TriMesh m;
@@ -91,7 +86,6 @@ TEST(MeshFrame, ScaleAndPlacement) {
 }
 
 TEST(MeshFrame, CowToWorld) {
-  if (!std::filesystem::exists(cowPath())) GTEST_SKIP() << "no " << cowPath();
   const TriMesh cow = io::readMesh(cowPath());
   mesh::MeshPlacement p;
   p.up_axis = "+y";

@@ -298,17 +298,11 @@ TEST(MeshRepair, ComponentsTinyDroppedComparableRejected) {
 }
 
 namespace {
-/// The shared data folder sits beside the checkout (/work/main -> /work/shared) or two
-/// levels up for a worktree (/work/wt/NAME -> /work/shared).
-std::string cowPath() {
-  const std::string near = SKINBOT_SOURCE_DIR "/../shared/data/meshes/cow.obj";
-  if (std::filesystem::exists(near)) return near;
-  return SKINBOT_SOURCE_DIR "/../../shared/data/meshes/cow.obj";
-}
+/// The third-party cow mesh, kept in the repository (robots/cow/ORIGIN.md).
+std::string cowPath() { return SKINBOT_SOURCE_DIR "/robots/cow/cow.obj"; }
 }  // namespace
 
 TEST(MeshRepair, CowComesOutWatertight) {
-  if (!std::filesystem::exists(cowPath())) GTEST_SKIP() << "no " << cowPath();
   TriMesh cow = io::readMesh(cowPath());
   const auto before = mesh::checkMesh(cow);
   EXPECT_EQ(before.euler_characteristic, 1);

@@ -1,5 +1,5 @@
 // End-to-end designs at full resolution (heavy): the cow robot from the third-party mesh
-// (../shared/data), input nobody here shaped, and the beetle with folding knees.
+// (robots/cow/cow.obj), input nobody here shaped, and the beetle with folding knees.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -44,9 +44,6 @@ int solidPieces(const skinbot::TriMesh& m) {
 }
 
 TEST(DesignCowCli, CowDesignKeepsClearanceGluesSkinnedLinksAndWritesClosedParts) {
-  const fs::path mesh =
-      fs::path(SKINBOT_SOURCE_DIR) / ".." / "shared" / "data" / "meshes" / "cow.obj";
-  if (!fs::exists(mesh)) GTEST_SKIP() << "no cow mesh at " << mesh;
   const fs::path d = skinbot::test::freshCliDir("design_cow");
   const fs::path robot = fs::path(SKINBOT_SOURCE_DIR) / "robots" / "cow" / "robot.toml";
   const auto r = skinbot::test::runSkinbot("design " + robot.string() + " --no-report --out " +
