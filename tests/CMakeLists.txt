@@ -54,8 +54,18 @@ foreach(dir ${TEST_DIRS})
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/deps.cmake)
       include(${CMAKE_CURRENT_SOURCE_DIR}/${dir}/deps.cmake)
     endif()
-    gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60
-      PROPERTIES LABELS "${dir};${kind}" ENVIRONMENT "OPENBLAS_NUM_THREADS=2")
+    # Labels "<folder>;light|heavy" (ctest -L heavy, -LE heavy). They are set from a second
+    # ctest include file over the discovered list: a list value given to gtest_discover_tests'
+    # PROPERTIES is split into separate arguments (only the folder label arrived, and the words
+    # after it were taken as property names). OpenBLAS threads come from the caller's
+    # environment (make test sets OPENBLAS_NUM_THREADS).
+    gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 TEST_LIST ${exe}_TESTS)
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/${exe}_labels.cmake
+      "if(${exe}_TESTS)\n"
+      "  set_tests_properties(\${${exe}_TESTS} PROPERTIES LABELS \"${dir};${kind}\")\n"
+      "endif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+                 ${CMAKE_CURRENT_BINARY_DIR}/${exe}_labels.cmake)
   endforeach()
 endforeach()
 
