@@ -17,14 +17,14 @@
 #include "io/vtk_writer.h"
 #include "mesh/mesh_check.h"
 #include "pipeline/robot_summary.h"
-#include "report/cross_section_image.h"
-#include "report/design_scenes.h"
 #include "report/format_quantity.h"
 #include "report/image.h"
 #include "report/pdf/pdf_writer.h"
 #include "report/plot/line_plot.h"
 #include "report/render/renderer.h"
-#include "report/robot_scene.h"
+#include "scenes/cross_section_image.h"
+#include "scenes/design_scenes.h"
+#include "scenes/robot_scene.h"
 
 namespace skinbot::pipeline {
 namespace fs = std::filesystem;
@@ -277,8 +277,8 @@ json skeletalLineData(const design::DesignedRobot& d, const json& summary,
     s["embedding_notes"] = r.embedding->notes;
     s["has_embedding_notes"] = true;
   }
-  s["image"] = render(report::skeletalLineScene(r, body, *d.skeletal_line), "skeletal_line");
-  s["fit_image"] = render(report::partsScene(d, skin), "skeleton_in_skin");
+  s["image"] = render(scenes::skeletalLineScene(r, body, *d.skeletal_line), "skeletal_line");
+  s["fit_image"] = render(scenes::partsScene(d, skin), "skeleton_in_skin");
   return s;
 }
 
@@ -344,11 +344,11 @@ json crossSections(const design::DesignedRobot& d, const fs::path& out_dir) {
   auto addCut = [&](const std::string& name, const Vec3& p, const Vec3& n, const std::string& cap) {
     const design::CrossSection cs = design::crossSection(d.shell, p, n);
     if (cs.polygons.empty()) return;
-    report::CrossSectionImageOptions co;
+    scenes::CrossSectionImageOptions co;
     co.thickness_max_m = std::max(0.010, 1.25 * r.skin.foot_thickness_m);
     co.title = name;
     const std::string rel = "renders/cross_section_" + name + ".png";
-    report::writePng(out_dir / rel, report::drawCrossSection(cs, co));
+    report::writePng(out_dir / rel, scenes::drawCrossSection(cs, co));
     cuts.push_back({{"path", rel}, {"caption", cap}});
   };
   addCut("torso", r.links[0].midW(), Vec3::UnitX(),
@@ -374,15 +374,15 @@ json glueData(const design::DesignedRobot& d, const std::shared_ptr<const TriMes
               FigureRenderer& render) {
   int sole_vertices = 0;
   for (const auto& s : d.soles) sole_vertices += static_cast<int>(s.vertices.size());
-  const auto soles = report::solesScene(d, skin);
-  const auto bottom = report::bottomCamera(report::render::sceneBounds(soles), render.aspect());
+  const auto soles = scenes::solesScene(d, skin);
+  const auto bottom = scenes::bottomCamera(report::render::sceneBounds(soles), render.aspect());
   return {{"count", static_cast<int>(d.glue.vertices.size())},
           {"links", static_cast<int>(std::count_if(d.glue.count_per_link.begin(),
                                                    d.glue.count_per_link.end(),
                                                    [](int c) { return c > 0; }))},
           {"sole_patches", static_cast<int>(d.soles.size())},
           {"sole_vertices", sole_vertices},
-          {"image", render(report::glueScene(d, skin), "glue_vertices")},
+          {"image", render(scenes::glueScene(d, skin), "glue_vertices")},
           {"soles_image", render(soles, "sole_patches", bottom)}};
 }
 
@@ -474,7 +474,7 @@ DesignReportSection renderDesignSection(const design::DesignedRobot& d, const js
   dd["files"] = summary["files"];
   dd["has_files"] = summary.contains("files") && !summary["files"].empty();
   if (!dd.contains("skeletal_line"))
-    dd["fit_image"] = render(report::partsScene(d, skin), "skeleton_in_skin");
+    dd["fit_image"] = render(scenes::partsScene(d, skin), "skeleton_in_skin");
 
   DesignReportSection out;
   out.data = dd;

@@ -31,8 +31,8 @@
 #include "report/image.h"
 #include "report/pdf/pdf_writer.h"
 #include "report/render/renderer.h"
-#include "report/design_scenes.h"
 #include "report/video/video_writer.h"
+#include "scenes/design_scenes.h"
 
 namespace skinbot::pipeline {
 namespace fs = std::filesystem;
@@ -170,7 +170,7 @@ int runCommand(const RunArgs& args) {
 
   // ---- renders ----
   const auto skin_outer = std::make_shared<const TriMesh>(d.outer_surface);
-  const report::render::Scene scene = report::partsScene(d, skin_outer);
+  const report::render::Scene scene = scenes::partsScene(d, skin_outer);
   std::unique_ptr<report::render::Renderer> renderer;
   json views = json::array();
   if (sc.output.renders || sc.output.video || sc.output.report) {

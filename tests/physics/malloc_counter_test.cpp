@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "core/types.h"
-#include "multibody_test_models.h"
+#include "physics/multibody/test_models.h"
 #include "physics/linalg/sparse_cholesky.h"
 #include "physics/multibody/data.h"
 

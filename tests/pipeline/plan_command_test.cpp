@@ -7,7 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "cli/cli_util.h"
+#include "pipeline/cli_util.h"
 
 namespace fs = std::filesystem;
 

@@ -11,7 +11,7 @@
 #include <sstream>
 #include <string>
 
-#include "cli/cli_util.h"
+#include "pipeline/cli_util.h"
 
 namespace fs = std::filesystem;
 

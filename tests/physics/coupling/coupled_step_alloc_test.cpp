@@ -16,7 +16,7 @@
 #include <string>
 
 #include "physics/coupling/coupled_step.h"
-#include "physics/coupling_leg_fixture.h"
+#include "physics/coupling/leg_fixture.h"
 #include "physics/malloc_counter.h"
 
 using namespace skinbot;
