@@ -43,18 +43,6 @@ using nlohmann::json;
 
 namespace {
 
-SkinnedRobotOptions simulationOptions(const Scenario& sc) {
-  const SimulationWish& w = sc.simulation;
-  SkinnedRobotOptions so;
-  so.skin_vertices = w.skin_vertices;
-  so.physics.youngs_modulus_pa = w.youngs_modulus_pa;
-  so.physics.friction_mu = w.friction_mu;
-  so.physics.timestep_s = sc.motion.timestep_s;
-  so.physics.kp_nm_per_rad = w.kp_nm_per_rad;
-  so.physics.kd_nms_per_rad = w.kd_nms_per_rad;
-  so.physics.rayleigh_alpha_per_s = w.skin_damping_per_s;
-  return so;
-}
 
 /// Joint angles (#frames by #joints) of a space-time result.
 std::vector<VecX> jointAngles(const motion::SpacetimeResult& r, int nj) {
@@ -115,7 +103,7 @@ int planCommand(const PlanArgs& args) {
 
   SkinnedRobot sr = [&] {
     ScopedStage st(times, "robot");
-    return buildSkinnedRobot(robot, simulationOptions(sc));
+    return buildSkinnedRobot(robot, skinnedRobotOptions(sc));
   }();
   const design::RobotSpec& designed = sr.design.robot;
   const int nj = sr.model.skeleton.numJoints();

@@ -8,6 +8,21 @@
 
 namespace skinbot::pipeline {
 
+SkinnedRobotOptions skinnedRobotOptions(const Scenario& sc) {
+  const SimulationWish& w = sc.simulation;
+  SkinnedRobotOptions so;
+  so.skin_vertices = w.skin_vertices;
+  so.physics.youngs_modulus_pa = w.youngs_modulus_pa;
+  so.physics.gravity = w.gravity;
+  so.physics.contact = w.contact;
+  so.physics.friction_mu = w.friction_mu;
+  so.physics.timestep_s = sc.motion.timestep_s;
+  so.physics.kp_nm_per_rad = w.kp_nm_per_rad;
+  so.physics.kd_nms_per_rad = w.kd_nms_per_rad;
+  so.physics.rayleigh_alpha_per_s = w.skin_damping_per_s;
+  return so;
+}
+
 SkinnedRobot skinnedRobotFromDesign(design::DesignedRobot d,
                                     const design::CoupledModelOptions& physics) {
   const double t0 = nowSeconds();

@@ -10,6 +10,7 @@
 #include "design/to_coupled_model.h"
 #include "physics/coupling/coupled_model.h"
 #include "physics/coupling/coupled_step.h"
+#include "pipeline/scenario.h"
 
 namespace skinbot::pipeline {
 
@@ -29,6 +30,10 @@ struct SkinnedRobot {
   std::vector<physics::coupling::ContactGroup> sole_groups;
   double build_s = 0;  ///< time to design the skin and build the model (s)
 };
+
+/// The options of a scenario's [simulation] table: skin resolution, modulus override, gravity,
+/// contact, friction, servo gains, skin damping, and [motion] timestep_s.
+SkinnedRobotOptions skinnedRobotOptions(const Scenario& scenario);
 
 /// Designs `robot` at options.skin_vertices (skeletal line and fabrication off: they do not
 /// change the simulated model) and builds its coupled model. Throws Error naming what failed

@@ -5,16 +5,9 @@
 #include <limits>
 
 #include "core/error.h"
+#include "physics/contact/support_polygon.h"
 
 namespace skinbot::motion {
-namespace {
-
-double cross2(const Vec2& o, const Vec2& a, const Vec2& b) {
-  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-}
-
-}  // namespace
-
 double SupportPolygon::margin(const Vec2& p) const {
   if (edges.empty()) return -std::numeric_limits<double>::infinity();
   double m = std::numeric_limits<double>::infinity();
@@ -24,26 +17,9 @@ double SupportPolygon::margin(const Vec2& p) const {
 
 SupportPolygon convexSupportPolygon(const std::vector<Vec2>& points, double inset_m) {
   if (!(inset_m >= 0)) throwBadInput("convexSupportPolygon: inset_m must be >= 0");
-  std::vector<Vec2> p = points;
-  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
+  // The hull is the contact layer's (one convex hull in the tree); this adds the half-planes.
+  const std::vector<Vec2> hull = physics::contact::supportPolygon(points);
   SupportPolygon poly;
-  if (p.size() < 3) {
-    poly.vertices = p;
-    return poly;
-  }
-  std::vector<Vec2> hull(2 * p.size());
-  size_t k = 0;
-  for (size_t i = 0; i < p.size(); ++i) {  // lower hull
-    while (k >= 2 && cross2(hull[k - 2], hull[k - 1], p[i]) <= 1e-14) --k;
-    hull[k++] = p[i];
-  }
-  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {  // upper hull
-    while (k >= t && cross2(hull[k - 2], hull[k - 1], p[i - 1]) <= 1e-14) --k;
-    hull[k++] = p[i - 1];
-  }
-  hull.resize(k - 1);
   poly.vertices = hull;
   if (hull.size() < 3) return poly;
   for (size_t i = 0; i < hull.size(); ++i) {
