@@ -19,7 +19,7 @@ set(SKINBOT_PUBLIC_DEPS_report nlohmann_json::nlohmann_json)
 set(SKINBOT_PRIVATE_DEPS_report PkgConfig::OSMESA skinbot_opencv skinbot_hpdf)
 set(SKINBOT_PRIVATE_INCLUDES_report ${MUSTACHE_INCLUDE_DIR})
 set(SKINBOT_PRIVATE_DEPS_design CGAL::CGAL nlohmann_json::nlohmann_json)
-set(SKINBOT_PRIVATE_DEPS_motion PkgConfig::IPOPT)  # the space-time adapter (motion issue)
+set(SKINBOT_PRIVATE_DEPS_motion PkgConfig::IPOPT nlohmann_json::nlohmann_json)  # Ipopt adapter
 set(SKINBOT_PRIVATE_DEPS_scenes skinbot_opencv)
 set(SKINBOT_PUBLIC_DEPS_pipeline nlohmann_json::nlohmann_json)
 set(SKINBOT_PRIVATE_INCLUDES_cli ${CLI11_INCLUDE_DIR})
