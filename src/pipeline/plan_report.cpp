@@ -127,7 +127,10 @@ void writePlanReport(const fs::path& out, const json& summary,
     const double weight = 9.81 * summary["weight_kg"].get<double>();
     for (int k = 1; k <= 3; ++k) {
       const auto& f = rec.frames[std::min(rec.frames.size() - 1, k * rec.frames.size() / 4)];
-      const auto scene = simulationScene(f, faces, stress, weight);
+      auto scene = simulationScene(f, faces, stress, weight);
+      // Seen from above the skin would hide the COP on the ground: make it faint.
+      for (auto& m : scene.meshes) m.opacity = 0.25;
+      for (auto& p : scene.points) p.radius_m = 0.015;
       const auto cam = report::render::cameraPreset(report::render::CameraPreset::kTop,
                                                     report::render::sceneBounds(scene), 4.0 / 3.0);
       const std::string rel = "renders/cop_top_" + std::to_string(k) + ".png";
