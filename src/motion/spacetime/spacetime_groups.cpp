@@ -38,6 +38,8 @@ const char* groupName(GroupKind kind) {
       return "periodic";
     case GroupKind::kComPolygon:
       return "com_polygon";
+    case GroupKind::kMotor:
+      return "motor_torque";
   }
   return "?";
 }
@@ -105,7 +107,12 @@ void SpacetimeProblem::Impl::buildGroups() {
   const double inf = kNlpInfinity;
   auto addR = [&](GroupKind kind, int i, int rows, std::vector<int> cols,
                   std::vector<int> fs = {}) {
-    Group g{kind, i, rows, std::move(cols), std::move(fs)};
+    Group g;
+    g.kind = kind;
+    g.frame = i;
+    g.rows = rows;
+    g.cols = std::move(cols);
+    g.feet = std::move(fs);
     g.first_row = num_residuals;
     num_residuals += rows;
     residual_groups.push_back(std::move(g));
@@ -113,7 +120,14 @@ void SpacetimeProblem::Impl::buildGroups() {
   auto addC = [&](GroupKind kind, int i, int rows, std::vector<int> cols, double lo, double hi,
                   std::vector<int> fs = {}) {
     if (rows == 0) return;
-    Group g{kind, i, rows, std::move(cols), std::move(fs), lo, hi};
+    Group g;
+    g.kind = kind;
+    g.frame = i;
+    g.rows = rows;
+    g.cols = std::move(cols);
+    g.feet = std::move(fs);
+    g.lower = lo;
+    g.upper = hi;
     g.first_row = num_constraints;
     g.first_nnz = jac_nnz;
     num_constraints += rows;
@@ -126,6 +140,10 @@ void SpacetimeProblem::Impl::buildGroups() {
     return c;
   };
   const SpacetimeWeights& w = options.weights;
+  std::vector<int> motor_joints;
+  if (options.torque_limit_fraction > 0)
+    for (int j = 0; j < n; ++j)
+      if (model.links[j + 1].torque_limit_nm > 0) motor_joints.push_back(j);
   for (int i = 0; i < N; ++i) {
     // Residuals.
     if (interior(i) && !options.kinematic_only && w.torque > 0)
@@ -163,6 +181,11 @@ void SpacetimeProblem::Impl::buildGroups() {
       for (int k : st)
         for (int j = 0; j < 6; ++j) wc.push_back(wrench_offset[i][k] + j);
       addC(GroupKind::kFriction, i, 10 * static_cast<int>(st.size()), wc, -inf, 0, st);
+      if (!motor_joints.empty()) {
+        // |tau_j| / (fraction U_j) <= 1 for every motor joint (DESIGN.md: torque limits).
+        addC(GroupKind::kMotor, i, static_cast<int>(motor_joints.size()), stencilCols(i), -1, 1);
+        constraint_groups.back().joints = motor_joints;
+      }
     }
     if (options.kinematic_only && !on_ground.empty())
       addC(GroupKind::kComPolygon, i, E, frameCols(i), -inf, 0);
@@ -182,6 +205,7 @@ void SpacetimeProblem::Impl::buildGroups() {
 
 bool isNonlinearConstraint(GroupKind kind) {
   return kind == GroupKind::kGround || kind == GroupKind::kNoSlide || kind == GroupKind::kRoot ||
+         kind == GroupKind::kMotor ||
          kind == GroupKind::kCop || kind == GroupKind::kComPolygon;
 }
 
@@ -287,6 +311,15 @@ void SpacetimeProblem::Impl::evaluateGroup(const Group& g, const VecX& x, VecX& 
     case GroupKind::kRoot:
       value = dyn[i].value.head<6>();
       jac = dyn[i].jac.topRows(6);
+      break;
+    case GroupKind::kMotor:
+      for (size_t a = 0; a < g.joints.size(); ++a) {
+        const int j = g.joints[a];
+        const double s =
+            1.0 / (options.torque_limit_fraction * model.links[j + 1].torque_limit_nm);
+        value(static_cast<int>(a)) = s * dyn[i].value(6 + j);
+        jac.row(static_cast<int>(a)) = s * dyn[i].jac.row(6 + j);
+      }
       break;
     case GroupKind::kCop:
       value = dyn[i].value.tail(g.rows);

@@ -34,18 +34,20 @@ enum class GroupKind {
   kSpeed,
   kPeriodic,
   kComPolygon,
+  kMotor,
 };
 
 const char* groupName(GroupKind kind);
 
 /// One group of rows sharing a column set.
 struct Group {
-  GroupKind kind;
+  GroupKind kind = GroupKind::kTorque;
   int frame = 0;
   int rows = 0;
   std::vector<int> cols;  ///< global variable indices, ascending
   std::vector<int> feet;  ///< the feet the rows concern (ground, no-slide, orientation, friction)
   double lower = 0, upper = 0;  ///< row bounds (constraints; all rows alike except speed)
+  std::vector<int> joints;       ///< kMotor: the motor joints of the rows
   int first_row = 0;            ///< first row in g or r
   int first_nnz = 0;            ///< first Jacobian entry (constraints: in g's Jacobian)
   std::vector<int> hess_index;  ///< lower-triangle pairs (a >= b) -> Hessian entry

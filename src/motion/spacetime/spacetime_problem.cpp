@@ -40,6 +40,8 @@ void validate(const mb::Model& model, const GaitPlan& plan, const std::vector<Sp
   }
   if (!(o.friction > 0 && o.friction <= 2)) throwBadInput(where + "friction must be in (0, 2]");
   if (!(o.max_speed_rad_s > 0)) throwBadInput(where + "max_speed_rad_s must be > 0");
+  if (!(o.torque_limit_fraction >= 0 && o.torque_limit_fraction <= 1))
+    throwBadInput(where + "torque_limit_fraction must be in [0, 1] (0 = no torque constraints)");
   const SpacetimeWeights& w = o.weights;
   for (double v : {w.torque, w.smoothness, w.com, w.end_effector, w.follow, w.orientation})
     if (!(v >= 0)) throwBadInput(where + "weights must be >= 0");

@@ -29,6 +29,7 @@
 ///   friction pyramid |f_x|, |f_y| <= mu / sqrt(2) f_z, f_z >= 0 (bound);
 ///   contact torque |tau_x|, |tau_y| <= r f_z, |tau_z| <= mu r f_z (r: the sole's radius);
 ///   joint limits (bounds); servo speed |theta_i+1 - theta_i| <= max_speed dt;
+///   motor torques |tau_j| <= torque_limit_fraction U_j (interior frames, motor joints);
 ///   periodicity theta_N-1 = theta_0 when plan.periodic.
 /// Kinematic-only mode (Megaro et al. 2015 baseline): no wrench variables, no a_t term, no
 /// dynamics rows; instead the COM's ground projection stays in the support polygon.
@@ -74,6 +75,11 @@ struct SpacetimeOptions {
   double orientation_window_s = 0.06;  ///< a_o acts this long (s, >= 0) around switches
   double cop_inset_m = 0.0;            ///< support polygon shrunk by this (m, >= 0)
   bool kinematic_only = false;         ///< the baseline: no dynamics, no wrenches
+  /// Motor torque limits as constraints: |tau_j| <= torque_limit_fraction x U_j on every
+  /// interior frame for every joint with a limit (model links' torque_limit_nm > 0); the joint
+  /// torques are the inverse dynamics with the contact wrenches and the external link forces
+  /// (the skin's, from the last pass). In (0, 1]; 0 = no torque constraints.
+  double torque_limit_fraction = 1.0;
   /// Add a partitioned SR1 estimate of the nonlinear constraints' curvature (per frame block,
   /// from the change of J_block^T lambda between Hessian evaluations) to the Gauss-Newton
   /// Hessian (only its positive part: an indefinite estimate makes Ipopt regularize heavily);

@@ -97,5 +97,50 @@ TEST(SolveSpacetime, BeetleTrotConvergesWithTheConstraintCurvatureEstimate) {
   expectPlanIsFeasible(c, r);
 }
 
+
+// The motor torque constraints bind: a skin-like external torque resisting every knee (as the
+// coupling forces of a stiff skin would) needs more than a lowered knee limit allows in the
+// plain solution; with the constraints the plan keeps every knee within the limit, found by
+// shifting the load to other joints and the contact forces.
+TEST(SolveSpacetime, MotorTorqueLimitsHoldWithAnExternalLoad) {
+  Case c = beetle("trot", 26);
+  const int n = c.model.numJoints();
+  SpacetimeInputs in;
+  in.external.assign(static_cast<size_t>(c.plan.frames), {});
+  for (auto& e : in.external) {
+    e.resize(static_cast<size_t>(c.model.numLinks()));
+    for (int L = 1; L < c.model.numLinks(); ++L)
+      if (c.model.links[L].joint_name.find("knee") != std::string::npos)
+        e[L].torque_W = Vec3(0.0, 0.3, 0.0);  // N·m about the world y axis
+  }
+  SpacetimeSolveOptions free_opts;
+  free_opts.problem.torque_limit_fraction = 0.0;
+  const SpacetimeResult loose =
+      solveSpacetime(c.model, c.plan, c.feet, design::restConfiguration(c.robot), free_opts, in);
+  ASSERT_TRUE(loose.success) << loose.status;
+  double knee_max = 0;
+  for (const VecX& t : loose.joint_torques)
+    for (int j = 0; j < n; ++j)
+      if (c.model.links[j + 1].joint_name.find("knee") != std::string::npos)
+        knee_max = std::max(knee_max, std::abs(t(j)));
+  ASSERT_GT(knee_max, 0.05);
+  // Limit the knees to 70% of what the unconstrained plan used.
+  const double limit = 0.7 * knee_max;
+  for (int j = 0; j < n; ++j)
+    if (c.model.links[j + 1].joint_name.find("knee") != std::string::npos)
+      c.model.links[j + 1].torque_limit_nm = limit;
+  const SpacetimeResult r =
+      solveSpacetime(c.model, c.plan, c.feet, design::restConfiguration(c.robot), {}, in);
+  std::cout << "knee limit " << limit << " N·m (free plan " << knee_max << "): " << r.status
+            << ", " << r.iterations << " iterations\n";
+  ASSERT_TRUE(r.success) << r.status;
+  expectPlanIsFeasible(c, r);
+  for (size_t i = 1; i + 1 < r.joint_torques.size(); ++i)
+    for (int j = 0; j < n; ++j)
+      EXPECT_LE(std::abs(r.joint_torques[i](j)),
+                c.model.links[j + 1].torque_limit_nm * (1 + 1e-6) + 1e-7)
+          << "frame " << i << " joint " << c.model.links[j + 1].joint_name;
+}
+
 }  // namespace
 }  // namespace skinbot::motion

@@ -151,7 +151,8 @@ TEST_P(SpacetimeDerivatives, EveryTermAndConstraintMatchesCentralDifferences) {
     names.insert(n.substr(0, n.find(' ')));
   }
   for (const char* family :
-       {"ground", "no_slide", "root_dynamics", "cop", "friction", "servo_speed", "periodic"})
+       {"ground", "no_slide", "root_dynamics", "cop", "friction", "servo_speed", "periodic",
+        "motor_torque"})
     EXPECT_TRUE(names.count(family)) << family;
   const VecX x = randomPoint(p, f, rng);
   for (const auto& [name, value] : p.objectiveTerms(x)) EXPECT_GT(value, 0.0) << name;
