@@ -20,9 +20,11 @@
 #include "core/log.h"
 #include "core/timer.h"
 #include "io/atomic_file.h"
+#include "motion/alternation/alternation.h"
 #include "motion/arduino_sketch.h"
 #include "motion/baseline/kinematic_plan.h"
 #include "motion/gait_synthesis.h"
+#include "motion/servo_compensation.h"
 #include "motion/servo_program.h"
 #include "motion/spacetime/solve_spacetime.h"
 #include "motion/spacetime/spacetime_feet.h"
@@ -74,6 +76,23 @@ std::vector<VecX> servoTargets(const motion::ServoProgram& prog, const std::vect
   return out;
 }
 
+/// The plan's commanded servo angles: the joint angles with the servo droop compensated by the
+/// plan's joint torques (motion/servo_compensation.h; the end frames, which carry no inverse
+/// dynamics, take their neighbours' torques), or the plain angles when `compensate` is off.
+std::vector<VecX> commandedAngles(const motion::SpacetimeResult& r, int nj,
+                                  const physics::coupling::CoupledModel& model, double dt,
+                                  bool compensate) {
+  std::vector<VecX> angles = jointAngles(r, nj);
+  if (!compensate || r.joint_torques.size() < 3) return angles;
+  std::vector<VecX> tau = r.joint_torques;
+  tau.front() = tau[1];
+  tau.back() = tau[tau.size() - 2];
+  VecX limits(nj);
+  for (int j = 0; j < nj; ++j) limits(j) = model.skeleton.links[j + 1].torque_limit_nm;
+  return motion::compensateServoDroop(angles, tau, limits, model.servo.kp_nm_per_rad,
+                                      model.servo.kd_nms_per_rad, dt);
+}
+
 std::vector<Vec3> rootPath(const motion::SpacetimeResult& r) {
   std::vector<Vec3> p;
   for (const auto& q : r.q) p.push_back(q.head<3>());
@@ -109,7 +128,7 @@ int planCommand(const PlanArgs& args) {
   const int nj = sr.model.skeleton.numJoints();
   const std::vector<motion::SpacetimeFoot> feet = motion::feetFromDesign(sr.design, gait);
 
-  // ---- space-time: skeleton with the skin as static link mass (first round) ----
+  // ---- planning models: the skeleton bare and with the skin as static link mass ----
   physics::multibody::Model with_skin = design::toMultibodyModel(designed);
   with_skin.gravity_W = Vec3(0, 0, -9.81);
   motion::addSkinMass(with_skin, sr.q0, sr.design.shell.tets, sr.design.skinning,
@@ -118,14 +137,11 @@ int planCommand(const PlanArgs& args) {
   so.problem.weights = sc.planner.spacetime;
   so.problem.friction = sc.simulation.friction_mu;
   so.problem.max_speed_rad_s = designed.motor.max_speed_rad_s;
-  motion::SpacetimeResult plan;
-  {
-    ScopedStage st(times, "spacetime");
-    plan = motion::solveSpacetime(with_skin, gait, feet, sr.q0, so);
-  }
-  log::info("space-time: " + plan.status + ", " + std::to_string(plan.iterations) +
-            " iterations, " + std::to_string(plan.seconds) + " s, max violation " +
-            std::to_string(plan.max_constraint_violation));
+  so.problem.torque_limit_fraction = sc.torque_limit_fraction;
+  motion::ServoProgramOptions po;
+  po.periodic = gait.periodic;
+  std::vector<double> t_frames(static_cast<size_t>(gait.frames));
+  for (int i = 0; i < gait.frames; ++i) t_frames[static_cast<size_t>(i)] = i * gait.timestep_s;
 
   // ---- kinematic-only baseline: no dynamics, no skin ----
   physics::multibody::Model bare = design::toMultibodyModel(designed);
@@ -139,12 +155,59 @@ int planCommand(const PlanArgs& args) {
     baseline = motion::planKinematicOnly(bare, gait, feet, sr.q0, ko);
   }
 
-  // ---- servo programs (the angles the check drives) ----
-  std::vector<double> t_frames(static_cast<size_t>(gait.frames));
-  for (int i = 0; i < gait.frames; ++i) t_frames[static_cast<size_t>(i)] = i * gait.timestep_s;
-  motion::ServoProgramOptions po;
-  po.periodic = gait.periodic;
-  const std::vector<VecX> plan_angles = jointAngles(plan, nj);
+  // ---- the alternation: space-time rounds, each checked in the full simulation ----
+  motion::TrackingOptions to;
+  to.newton_iterations = sc.simulation.newton_iterations;
+  to.lead_in_s = 0.3;
+  SimulationRecord rec;
+  const int every =
+      std::max(1, static_cast<int>(std::lround(1.0 / (sc.output.fps * gait.timestep_s))));
+  physics::multibody::Data mbd(sr.model.skeleton);
+  motion::AlternationInputs ai;
+  ai.coupled = &sr.model;
+  ai.q0 = sr.q0;
+  ai.vertex_link = sr.design.skinning;
+  ai.bare = bare;
+  ai.with_skin = with_skin;
+  ai.servo_targets = [&](const motion::SpacetimeResult& r) {
+    const std::vector<VecX> angles =
+        commandedAngles(r, nj, sr.model, gait.timestep_s, sc.servo_compensation);
+    return servoTargets(motion::makeServoProgram(designed, t_frames, angles, po), angles,
+                        gait.timestep_s);
+  };
+  ai.before_check = [&](int) {
+    rec = SimulationRecord();
+    startRecord(rec, designed);
+  };
+  ai.on_check_frame = [&](int i, cp::CoupledData& data, const cp::StepMeasures& m) {
+    if (sc.output.video && (i % every == 0 || i + 1 == gait.frames))
+      recordSnapshot(rec, i * gait.timestep_s, sr.model, data, mbd, designed,
+                     sr.design.shell.surface_vertices, m);
+  };
+  ai.after_round = [&](const motion::AlternationRound& r) {
+    log::info("round " + std::to_string(r.round) + ": simulated " +
+              std::to_string(r.check.distance_m) + " m, " + std::to_string(r.check.backward_slips) +
+              " backward slips, plan change " + std::to_string(r.max_joint_change_rad) +
+              " rad / " + std::to_string(r.max_root_change_m) + " m, " + std::to_string(r.seconds) +
+              " s");
+  };
+  motion::AlternationResult alt;
+  {
+    ScopedStage st(times, "alternation");
+    alt = motion::alternate(gait, feet, so, to, sc.alternation, ai);
+  }
+  const motion::SpacetimeResult& plan = alt.rounds.back().plan;
+  const motion::TrackingResult& sim = alt.rounds.back().check;
+  double spacetime_s = 0;
+  int spacetime_iterations = 0;
+  for (const auto& r : alt.rounds) {
+    spacetime_s += r.plan.seconds;
+    spacetime_iterations += r.plan.iterations;
+  }
+
+  // ---- servo programs (the angles the last check drove) ----
+  const std::vector<VecX> plan_angles =
+      commandedAngles(plan, nj, sr.model, gait.timestep_s, sc.servo_compensation);
   const std::vector<VecX> base_angles = jointAngles(baseline, nj);
   motion::ServoProgram program, base_program;
   json sketch = json::object();
@@ -165,28 +228,8 @@ int planCommand(const PlanArgs& args) {
     }
   }
 
-  // ---- the check in the full simulation ----
-  motion::TrackingOptions to;
-  to.newton_iterations = sc.simulation.newton_iterations;
-  to.lead_in_s = 0.3;
-  SimulationRecord rec;
-  startRecord(rec, designed);
-  const int every =
-      std::max(1, static_cast<int>(std::lround(1.0 / (sc.output.fps * gait.timestep_s))));
-  physics::multibody::Data mbd(sr.model.skeleton);
-  const motion::TrackingObserver snap = [&](int i, cp::CoupledData& data,
-                                            const cp::StepMeasures& m) {
-    if (sc.output.video && (i % every == 0 || i + 1 == gait.frames))
-      recordSnapshot(rec, i * gait.timestep_s, sr.model, data, mbd, designed,
-                     sr.design.shell.surface_vertices, m);
-  };
-  motion::TrackingResult sim, bsim;
-  {
-    ScopedStage st(times, "check_plan");
-    sim = motion::trackPlan(sr.model, sr.q0, sr.design.skinning, gait,
-                            servoTargets(program, plan_angles, gait.timestep_s), rootPath(plan),
-                            to, snap);
-  }
+  // ---- the baseline in the full simulation ----
+  motion::TrackingResult bsim;
   {
     ScopedStage st(times, "check_baseline");
     bsim = motion::trackPlan(sr.model, sr.q0, sr.design.skinning, gait,
@@ -212,9 +255,13 @@ int planCommand(const PlanArgs& args) {
       sc.simulation.youngs_modulus_pa.value_or(designed.skin.youngs_modulus_pa);
   summary["skin_mass_kg"] = sr.model.skin.total_mass_kg;
   summary["weight_kg"] = sr.model.skeleton.totalMass() + sr.model.skin.total_mass_kg;
-  summary["spacetime_s"] = plan.seconds;
-  summary["spacetime_iterations"] = plan.iterations;
+  summary["spacetime_s"] = spacetime_s;
+  summary["spacetime_iterations"] = spacetime_iterations;
   summary["spacetime_status"] = plan.status;
+  summary["skin_model"] = sc.alternation.skin_model;
+  summary["converged"] = alt.converged;
+  summary["rounds"] = static_cast<int>(alt.rounds.size());
+  summary["alternation"] = alternationJson(alt, designed);
   summary["max_constraint_violation"] = plan.max_constraint_violation;
   summary["plan"] = planFigures(plan, gait, designed);
   summary["simulation"] = trackingFigures(sim, designed);

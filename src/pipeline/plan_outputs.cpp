@@ -74,6 +74,25 @@ json trackingFigures(const motion::TrackingResult& r, const design::RobotSpec& r
   return j;
 }
 
+json alternationJson(const motion::AlternationResult& alt, const design::RobotSpec& robot) {
+  json rounds = json::array();
+  for (const motion::AlternationRound& r : alt.rounds) {
+    json j;
+    j["round"] = r.round;
+    j["spacetime_status"] = r.plan.status;
+    j["spacetime_iterations"] = r.plan.iterations;
+    j["spacetime_s"] = r4(r.plan.seconds);
+    j["follow_weight"] = r4(r.follow_weight);
+    j["max_joint_change_deg"] = std::round(r.max_joint_change_rad * 180.0 / M_PI * 1000) / 1000;
+    j["max_root_change_m"] = r4(r.max_root_change_m);
+    j["max_skin_torque_nm"] = r4(r.max_skin_torque_nm);
+    j["seconds"] = r4(r.seconds);
+    j["simulation"] = trackingFigures(r.check, robot);
+    rounds.push_back(j);
+  }
+  return {{"rounds", rounds}, {"converged", alt.converged}, {"stop_reason", alt.stop_reason}};
+}
+
 json planFigures(const motion::SpacetimeResult& r, const motion::GaitPlan& plan,
                  const design::RobotSpec& robot) {
   json j;

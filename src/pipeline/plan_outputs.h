@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "design/robot_spec.h"
+#include "motion/alternation/alternation.h"
 #include "motion/gait_plan.h"
 #include "motion/spacetime/solve_spacetime.h"
 #include "motion/track_plan.h"
@@ -19,6 +20,11 @@ namespace skinbot::pipeline {
 /// saturated_fraction (objects keyed by joint name), cop_margin_min_m, cop_outside_frames,
 /// unscheduled_contact_frames, backward_slips, root_roll_range_deg, root_pitch_range_deg,
 /// root_path_error_m, frames, failure.
+/// The alternation's rounds for summary.json: per round the space-time status, iterations and
+/// time, the follow weight, the plan's change against the last round, the largest skin load
+/// torque used, and the round's check (distance, slips, roll, saturation, COP margin).
+nlohmann::json alternationJson(const motion::AlternationResult& alt, const design::RobotSpec& robot);
+
 nlohmann::json trackingFigures(const motion::TrackingResult& r, const design::RobotSpec& robot);
 
 /// The same figures of the plan itself (space-time or baseline result): its root path, its

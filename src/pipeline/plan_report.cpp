@@ -1,5 +1,6 @@
 #include "pipeline/plan_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -100,6 +101,32 @@ json verdicts(const json& s) {
   return v;
 }
 
+/// One row per alternation round: the space-time solve and the round's check.
+json roundRows(const json& s) {
+  json out = json::array();
+  if (!s.contains("alternation")) return out;
+  for (const json& r : s["alternation"]["rounds"]) {
+    const json& sim = r["simulation"];
+    double sat = 0;
+    for (const auto& [joint, v] : sim["saturated_fraction"].items())
+      sat = std::max(sat, v.get<double>());
+    json row;
+    row["round"] = r["round"];
+    const std::string status = r["spacetime_status"].get<std::string>();
+    row["status_note"] = status == "Solve_Succeeded" ? std::string() : " (" + status + ")";
+    row["iterations"] = r["spacetime_iterations"];
+    row["skin_torque"] = num(r["max_skin_torque_nm"]);
+    row["change_deg"] = num(r["max_joint_change_deg"]);
+    row["change_m"] = num(r["max_root_change_m"]);
+    row["distance"] = num(sim["distance_m"]);
+    row["slips"] = num(sim["backward_slips"]);
+    row["roll"] = num(sim["root_roll_range_deg"]);
+    row["saturated"] = percent(json(sat));
+    out.push_back(row);
+  }
+  return out;
+}
+
 }  // namespace
 
 void writePlanReport(const fs::path& out, const json& summary,
@@ -113,6 +140,7 @@ void writePlanReport(const fs::path& out, const json& summary,
   data["figure_rows"] = figureRows(summary);
   data["torque_rows"] = torqueRows(summary, robot);
   data["verdicts"] = verdicts(summary);
+  data["round_rows"] = roundRows(summary);
   data["youngs_modulus_mpa"] = num(json(summary["youngs_modulus_pa"].get<double>() / 1e6));
   data["torque_limit_nm"] = num(json(robot.motor.torque_limit_nm));
   data["spacetime_s"] = num(summary["spacetime_s"]);

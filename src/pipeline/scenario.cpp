@@ -1,6 +1,7 @@
 #include "pipeline/scenario.h"
 
 #include <cctype>
+#include <cmath>
 
 #include "core/error.h"
 #include "design/robot_spec.h"
@@ -59,6 +60,22 @@ Scenario loadScenario(const std::filesystem::path& file) {
   if (!s.motion.targets_csv.empty()) sampleTargetsCsv(m, s.robot_file, s.motion);
   const io::ConfigSection pl = root.section("planner", true);
   s.planner = motion::readPlannerWeights(pl);
+  {
+    motion::AlternationOptions& a = s.alternation;
+    a.skin_model = pl.string("skin_model", a.skin_model);
+    if (a.skin_model != "none" && a.skin_model != "mass" && a.skin_model != "full")
+      pl.fail("skin_model", "one of \"none\" (the skeleton alone), \"mass\" (the skin as static "
+                            "mass), \"full\" (the deformable skin)");
+    a.max_rounds = pl.integer("rounds_max", 0, 50, a.max_rounds);
+    a.joint_tol_rad =
+        pl.number("converge_joint_deg", 1e-6, 90.0, a.joint_tol_rad * 180.0 / M_PI) * M_PI / 180.0;
+    a.root_tol_m = pl.number("converge_root_m", 1e-6, 1.0, a.root_tol_m);
+    a.follow_growth = pl.number("follow_growth", 1.0, 10.0, a.follow_growth);
+    a.load_smoothing_frames = pl.integer("load_smoothing_frames", 0, 100, a.load_smoothing_frames);
+    s.torque_limit_fraction =
+        pl.number("torque_limit_fraction", 0.0, 1.0, s.torque_limit_fraction);
+    s.servo_compensation = pl.boolean("servo_compensation", s.servo_compensation);
+  }
   pl.finish();
 
   const io::ConfigSection o = root.section("output", true);

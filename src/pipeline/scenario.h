@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/types.h"
+#include "motion/alternation/alternation_options.h"
 #include "motion/motion_spec.h"
 
 namespace skinbot::pipeline {
@@ -62,6 +63,13 @@ struct Scenario {
   std::filesystem::path robot_file;  ///< resolved robot.toml
   MotionWish motion;
   motion::PlannerWeights planner;  ///< [planner.spacetime_weights], [planner.frame_weights]
+  /// [planner] skin_model, rounds_max, converge_joint_deg, converge_root_m, follow_growth,
+  /// load_smoothing_frames
+  motion::AlternationOptions alternation;
+  double torque_limit_fraction = 1.0;  ///< [planner] torque_limit_fraction, [0, 1]
+  /// [planner] servo_compensation: the plan's servo commands include the droop its torques
+  /// cause (motion/servo_compensation.h); the baseline is never compensated.
+  bool servo_compensation = true;
   OutputWish output;
   SimulationWish simulation;
   DesignWish design;

@@ -25,6 +25,8 @@ step_height_m = 0.02
 timestep_s = 0.01
 [simulation]
 skin_vertices = 1000
+[planner]
+rounds_max = 1
 [output]
 width_px = 160
 height_px = 120
@@ -71,6 +73,18 @@ TEST(PlanCommand, PlansChecksAndWritesEverything) {
     EXPECT_LE(tau.get<double>(), 1.96 + 1e-6) << joint;
   // The servo program plays the 0.4 s cycle at 50 Hz (periodic: no repeated end frame).
   EXPECT_EQ(s["servo_program"]["frames"], 20);
+  // The alternation: round 0 (skin as static mass) and one round with the skin's loads, each
+  // checked in the simulation; the loads are real (the 1 MPa skin resists the joints).
+  EXPECT_EQ(s["skin_model"], "full");
+  ASSERT_EQ(s["rounds"], 2);
+  const auto& rounds = s["alternation"]["rounds"];
+  ASSERT_EQ(rounds.size(), 2u);
+  EXPECT_EQ(rounds[0]["max_skin_torque_nm"].get<double>(), 0.0);
+  EXPECT_GT(rounds[1]["max_skin_torque_nm"].get<double>(), 0.05);
+  EXPECT_GT(rounds[1]["max_joint_change_deg"].get<double>(), 0.0);
+  EXPECT_EQ(rounds[1]["simulation"]["frames"], 41);
+  EXPECT_EQ(rounds[1]["simulation"]["distance_m"], s["simulation"]["distance_m"]);
+  EXPECT_FALSE(s["alternation"]["stop_reason"].get<std::string>().empty());
 }
 
 TEST(PlanCommand, BadMotionInputExitsTwoNamingTheKeyAndWritesNothing) {
@@ -82,5 +96,17 @@ TEST(PlanCommand, BadMotionInputExitsTwoNamingTheKeyAndWritesNothing) {
                                            (d / "out").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("speed_m_s"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "out"));
+}
+
+TEST(PlanCommand, UnknownSkinModelExitsTwoNamingTheKey) {
+  const fs::path d = skinbot::test::freshCliDir("plan_bad_skin");
+  std::string sc = kTrot;
+  sc.replace(sc.find("rounds_max = 1"), 14, "skin_model = \"rubber\"");
+  std::ofstream(d / "s.toml") << sc;
+  const auto r = skinbot::test::runSkinbot("plan " + (d / "s.toml").string() + " --out " +
+                                           (d / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("skin_model"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d / "out"));
 }
