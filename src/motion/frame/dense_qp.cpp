@@ -89,14 +89,14 @@ void validate(const DenseQp& qp, const QpOptions& o) {
 /// Everything the iteration changes, sized once before the loop.
 struct Workspace {
   int n = 0;
-  int q = 0;               ///< active constraints
-  MatX J;                  ///< n x n: L^-T Q; columns 0..q-1 are J1, the rest J2
-  MatX R;                  ///< n x n: upper triangle of its top-left q x q block is R
-  VecX d;                  ///< n: J^T a for the candidate normal a
-  VecX z;                  ///< n: primal step direction J2 J2^T a
-  VecX r;                  ///< n: dual step direction R^-1 J1^T a (first q entries)
-  VecX u;                  ///< n: multipliers of the active constraints
-  std::vector<int> active; ///< n: constraint ids (equality i -> i, inequality j -> m_eq + j)
+  int q = 0;                ///< active constraints
+  MatX J;                   ///< n x n: L^-T Q; columns 0..q-1 are J1, the rest J2
+  MatX R;                   ///< n x n: upper triangle of its top-left q x q block is R
+  VecX d;                   ///< n: J^T a for the candidate normal a
+  VecX z;                   ///< n: primal step direction J2 J2^T a
+  VecX r;                   ///< n: dual step direction R^-1 J1^T a (first q entries)
+  VecX u;                   ///< n: multipliers of the active constraints
+  std::vector<int> active;  ///< n: constraint ids (equality i -> i, inequality j -> m_eq + j)
 };
 
 /// A Givens rotation [c s; -s c] taking (a, b) to (h, 0).
@@ -138,15 +138,24 @@ bool stepDirections(Workspace& w, const Eigen::Ref<const VecX>& a) {
   return true;
 }
 
-/// Adds constraint `id` with multiplier `u_new`, using w.d = J^T a from stepDirections (J has
-/// not changed since). Rotations zero d(q+1..n-1) into d(q), which becomes R's new diagonal.
+/// Adds constraint `id` with multiplier `u_new`, using w.d = J^T a and w.z = J2 d2 from
+/// stepDirections (J has not changed since; w.z is overwritten). One Householder reflection P = I -
+/// beta v v^T with v = d2 + sigma |d2| e_1 maps d2 to -sigma |d2| e_1, R's new diagonal; J2 becomes
+/// J2 P, and J2 v = z + sigma |d2| J(:, q) is known already, so the update is one rank-1 product.
 void addConstraint(Workspace& w, int id, double u_new) {
-  const int q = w.q;
-  for (int j = w.n - 1; j > q; --j) {
-    const Givens g(w.d(j - 1), w.d(j));
-    w.d(j - 1) = g.h;
-    w.d(j) = 0;
-    g.applyToColumns(w.J, j - 1, j);
+  const int n = w.n, q = w.q, m = n - q;
+  if (m > 1) {
+    auto d2 = w.d.tail(m);
+    const double alpha = d2.norm();
+    const double sigma = d2(0) >= 0 ? 1.0 : -1.0;
+    const double v0 = d2(0) + sigma * alpha;                        // v = (v0, d2(1..m-1))
+    const double beta = 1.0 / (alpha * (alpha + std::abs(d2(0))));  // 2 / v^T v
+    // w.z <- beta J2 v = beta (J2 d2 + sigma alpha J(:, q)); then J2 -= (beta J2 v) v^T.
+    w.z.noalias() += (sigma * alpha) * w.J.col(q);
+    w.z *= beta;
+    w.J.col(q).noalias() -= v0 * w.z;
+    w.J.rightCols(m - 1).noalias() -= w.z * d2.tail(m - 1).transpose();
+    d2(0) = -sigma * alpha;
   }
   w.R.col(q).head(q + 1) = w.d.head(q + 1);
   w.u(q) = u_new;
@@ -206,46 +215,48 @@ QpResult solveDenseQp(const DenseQp& qp, const QpOptions& options) {
   res.y_eq = VecX::Zero(m_eq);
   res.y_in = VecX::Zero(m_in);
 
-  // ---- factorize H = L L^T (lower triangle), J = L^-T, x = -H^-1 g ----
-  const Eigen::LLT<MatX, Eigen::Lower> llt(qp.H);
-  if (llt.info() != Eigen::Success) {
-    res.status = QpStatus::kNumerical;
-    res.message = "H is not positive definite (its Cholesky factorization failed); the caller "
-                  "must regularise H";
-    return res;
-  }
+  // ---- factorize H = L L^T in R's storage (its lower triangle), J = L^-T, x = -H^-1 g ----
+  // R is only read in the upper triangle of its first q columns, written as constraints are
+  // added, so L may stay below it.
+  Workspace w;
+  w.n = n;
+  w.R = qp.H;
+  VecX& x = res.x;
   {
-    const auto L = llt.matrixLLT();
+    const Eigen::LLT<Eigen::Ref<MatX>, Eigen::Lower> llt(w.R);
+    if (llt.info() != Eigen::Success) {
+      res.status = QpStatus::kNumerical;
+      res.message =
+          "H is not positive definite (its Cholesky factorization failed); the caller "
+          "must regularise H";
+      return res;
+    }
     const double max_h = qp.H.diagonal().cwiseAbs().maxCoeff();
-    for (int i = 0; i < n; ++i)
-      if (!(L(i, i) * L(i, i) > n * kEps * max_h)) {
+    for (int i = 0; i < n; ++i) {
+      const double pivot = w.R(i, i) * w.R(i, i);
+      if (!(pivot > n * kEps * max_h)) {
         std::ostringstream s;
-        s << "H is numerically singular: Cholesky pivot " << i << " is " << L(i, i) * L(i, i)
+        s << "H is numerically singular: Cholesky pivot " << i << " is " << pivot
           << " against a largest diagonal entry " << max_h << "; the caller must regularise H";
         res.status = QpStatus::kNumerical;
         res.message = s.str();
         return res;
       }
+    }
+    w.J.setIdentity(n, n);
+    llt.matrixU().solveInPlace(w.J);  // L^T J = I
+    x = -llt.solve(qp.g);
   }
-
-  Workspace w;
-  w.n = n;
-  w.J = MatX::Identity(n, n);
-  llt.matrixU().solveInPlace(w.J);  // L^T J = I
-  w.R = MatX::Zero(n, n);
-  w.d = VecX::Zero(n);
-  w.z = VecX::Zero(n);
-  w.r = VecX::Zero(n);
-  w.u = VecX::Zero(n);
+  w.d.resize(n);
+  w.z.resize(n);
+  w.r.resize(n);
+  w.u.resize(n);
   w.active.assign(n, -1);
-  // Constraint normals as contiguous columns; slacks and the per-row norms.
-  const MatX n_eq = qp.A_eq.rows() > 0 ? MatX(qp.A_eq.transpose()) : MatX(n, 0);
-  const MatX n_in = qp.A_in.rows() > 0 ? MatX(qp.A_in.transpose()) : MatX(n, 0);
-  const VecX row_norm_in = n_in.colwise().norm().transpose();
-  VecX slack_in = VecX::Zero(m_in);
+  // The candidate's normal, copied contiguous from its row; A_in x and the row norms.
+  VecX a(n);
+  const VecX row_norm_in = m_in > 0 ? VecX(qp.A_in.rowwise().norm()) : VecX();
+  VecX ax_in(m_in);
   std::vector<char> is_active_in(m_in, 0);
-  VecX& x = res.x;
-  x = -llt.solve(qp.g);
 
   int iterations = 0;
   auto finish = [&](QpStatus status, std::string message) -> QpResult {
@@ -271,8 +282,7 @@ QpResult solveDenseQp(const DenseQp& qp, const QpOptions& options) {
   };
   auto limitReached = [&]() {
     std::ostringstream s;
-    s << "iteration limit " << max_iterations << " reached with " << w.q
-      << " active constraints";
+    s << "iteration limit " << max_iterations << " reached with " << w.q << " active constraints";
     return finish(QpStatus::kIterationLimit, s.str());
   };
 
@@ -280,7 +290,7 @@ QpResult solveDenseQp(const DenseQp& qp, const QpOptions& options) {
   for (int i = 0; i < m_eq; ++i) {
     if (iterations >= max_iterations) return limitReached();
     ++iterations;
-    const auto a = n_eq.col(i);
+    a = qp.A_eq.row(i).transpose();
     const bool independent = stepDirections(w, a);
     const double ax = a.dot(x);
     const double s = ax - qp.b_eq(i);
@@ -300,19 +310,19 @@ QpResult solveDenseQp(const DenseQp& qp, const QpOptions& options) {
 
   // ---- inequalities: add the most violated one until none is ----
   for (;;) {
-    slack_in.noalias() = n_in.transpose() * x;
+    ax_in.noalias() = qp.A_in * x;
     int p = -1;
     double worst = 0;
     for (int i = 0; i < m_in; ++i) {
       if (is_active_in[i]) continue;
-      const double s = slack_in(i) - qp.b_in(i);
-      if (s >= -tol * rowScale(qp.b_in(i), slack_in(i))) continue;
+      const double s = ax_in(i) - qp.b_in(i);
+      if (s >= -tol * rowScale(qp.b_in(i), ax_in(i))) continue;
       const double score = row_norm_in(i) > 0 ? -s / row_norm_in(i) : kInf;
       if (p < 0 || score > worst) p = i, worst = score;
     }
     if (p < 0) break;
 
-    const auto a = n_in.col(p);
+    a = qp.A_in.row(p).transpose();
     double u_plus = 0;  // multiplier of the candidate p
     for (;;) {
       if (iterations >= max_iterations) return limitReached();
@@ -330,8 +340,7 @@ QpResult solveDenseQp(const DenseQp& qp, const QpOptions& options) {
       if (!independent) {
         if (k < 0) {
           std::ostringstream m;
-          m << "inequality row " << p << " of A_in is violated by "
-            << qp.b_in(p) - a.dot(x)
+          m << "inequality row " << p << " of A_in is violated by " << qp.b_in(p) - a.dot(x)
             << " and cannot be satisfied together with the active constraints (its normal is "
                "a non-negative combination of theirs: the dual is unbounded)";
           return finish(QpStatus::kInfeasible, m.str());
@@ -366,7 +375,7 @@ QpResult solveDenseQp(const DenseQp& qp, const QpOptions& options) {
 
   // Equalities stay satisfied up to roundoff; a drift beyond the tolerance is numerical trouble.
   for (int i = 0; i < m_eq; ++i) {
-    const double ax = n_eq.col(i).dot(x);
+    const double ax = qp.A_eq.row(i).dot(x);
     if (std::abs(ax - qp.b_eq(i)) > tol * rowScale(qp.b_eq(i), ax)) {
       std::ostringstream m;
       m << "equality row " << i << " of A_eq drifted to a residual " << ax - qp.b_eq(i)

@@ -25,23 +25,26 @@ namespace skinbot::motion {
 /// Shapes: H n x n (its lower triangle is read), g n, A_eq m_eq x n, b_eq m_eq, A_in m_in x n,
 /// b_in m_in (a matrix with zero rows may also have zero columns). Units are the caller's.
 struct DenseQp {
-  MatX H; VecX g;
-  MatX A_eq; VecX b_eq;
-  MatX A_in; VecX b_in;
+  MatX H;
+  VecX g;
+  MatX A_eq;
+  VecX b_eq;
+  MatX A_in;
+  VecX b_in;
 };
 enum class QpStatus { kOptimal, kInfeasible, kIterationLimit, kNumerical };
 struct QpOptions {
-  int max_iterations = 0;     ///< 0 = 10 (n + m_in) + 100
-  double tolerance = 1e-9;    ///< feasibility tolerance, relative to max(1, |b|, |A x|) per row
+  int max_iterations = 0;   ///< 0 = 10 (n + m_in) + 100
+  double tolerance = 1e-9;  ///< feasibility tolerance, relative to max(1, |b|, |A x|) per row
 };
 struct QpResult {
   QpStatus status = QpStatus::kNumerical;
-  VecX x;                     ///< the solution (kOptimal), else the last iterate
-  VecX y_eq, y_in;            ///< multipliers: H x + g = A_eq^T y_eq + A_in^T y_in, y_in >= 0
-  std::vector<int> active_in; ///< indices of active inequality rows at x
+  VecX x;                      ///< the solution (kOptimal), else the last iterate
+  VecX y_eq, y_in;             ///< multipliers: H x + g = A_eq^T y_eq + A_in^T y_in, y_in >= 0
+  std::vector<int> active_in;  ///< indices of active inequality rows at x
   double objective = 0;
   int iterations = 0;
-  std::string message;        ///< why, in words, for kInfeasible / kIterationLimit / kNumerical
+  std::string message;  ///< why, in words, for kInfeasible / kIterationLimit / kNumerical
 };
 /// Throws Error(kBadInput) on size mismatches or non-finite data, naming the matrix; a
 /// non-positive-definite H is reported as kNumerical (not thrown).

@@ -9,78 +9,12 @@
 #include <random>
 
 #include "core/error.h"
+#include "motion/frame/dense_qp_nlp.h"
+#include "motion/frame/random_qp.h"
 #include "motion/ipopt_solver.h"
-#include "motion/nlp_problem.h"
 
 namespace skinbot::motion {
 namespace {
-
-/// A DenseQp as an NlpProblem for Ipopt: g(x) = [A_eq x; A_in x] with bounds [b_eq, b_eq] and
-/// [b_in, +inf]; dense Jacobian and dense lower-triangle Hessian.
-class DenseQpNlp : public NlpProblem {
- public:
-  explicit DenseQpNlp(const DenseQp& qp) : qp_(qp) {
-    A_.resize(qp.A_eq.rows() + qp.A_in.rows(), qp.H.rows());
-    if (qp.A_eq.rows() > 0) A_.topRows(qp.A_eq.rows()) = qp.A_eq;
-    if (qp.A_in.rows() > 0) A_.bottomRows(qp.A_in.rows()) = qp.A_in;
-  }
-  NlpSizes sizes() const override {
-    const int n = static_cast<int>(A_.cols()), m = static_cast<int>(A_.rows());
-    return {n, m, n * m, n * (n + 1) / 2};
-  }
-  void bounds(Eigen::Ref<VecX> xl, Eigen::Ref<VecX> xu, Eigen::Ref<VecX> gl,
-              Eigen::Ref<VecX> gu) const override {
-    xl.setConstant(-kNlpInfinity);
-    xu.setConstant(kNlpInfinity);
-    const auto me = qp_.A_eq.rows(), mi = qp_.A_in.rows();
-    gl.head(me) = qp_.b_eq;
-    gu.head(me) = qp_.b_eq;
-    gl.tail(mi) = qp_.b_in;
-    gu.tail(mi).setConstant(kNlpInfinity);
-  }
-  void initialPoint(Eigen::Ref<VecX> x0) const override { x0.setZero(); }
-  bool objective(const Eigen::Ref<const VecX>& x, bool, double& f) override {
-    f = 0.5 * x.dot(qp_.H * x) + qp_.g.dot(x);
-    return true;
-  }
-  bool gradient(const Eigen::Ref<const VecX>& x, bool, Eigen::Ref<VecX> grad) override {
-    grad = qp_.H * x + qp_.g;
-    return true;
-  }
-  bool constraints(const Eigen::Ref<const VecX>& x, bool, Eigen::Ref<VecX> g) override {
-    g = A_ * x;
-    return true;
-  }
-  void jacobianStructure(std::vector<int>& r, std::vector<int>& c) const override {
-    r.clear();
-    c.clear();
-    for (int i = 0; i < A_.rows(); ++i)
-      for (int j = 0; j < A_.cols(); ++j) r.push_back(i), c.push_back(j);
-  }
-  bool jacobianValues(const Eigen::Ref<const VecX>&, bool, Eigen::Ref<VecX> v) override {
-    int k = 0;
-    for (int i = 0; i < A_.rows(); ++i)
-      for (int j = 0; j < A_.cols(); ++j) v(k++) = A_(i, j);
-    return true;
-  }
-  void hessianStructure(std::vector<int>& r, std::vector<int>& c) const override {
-    r.clear();
-    c.clear();
-    for (int i = 0; i < A_.cols(); ++i)
-      for (int j = 0; j <= i; ++j) r.push_back(i), c.push_back(j);
-  }
-  bool hessianValues(const Eigen::Ref<const VecX>&, bool, double sigma,
-                     const Eigen::Ref<const VecX>&, Eigen::Ref<VecX> v) override {
-    int k = 0;
-    for (int i = 0; i < A_.cols(); ++i)
-      for (int j = 0; j <= i; ++j) v(k++) = sigma * qp_.H(i, j);
-    return true;
-  }
-
- private:
-  const DenseQp& qp_;
-  MatX A_;
-};
 
 IpoptResult solveWithIpoptTight(const DenseQp& qp) {
   DenseQpNlp nlp(qp);
@@ -92,43 +26,6 @@ IpoptResult solveWithIpoptTight(const DenseQp& qp) {
   return solveWithIpopt(nlp, o);
 }
 
-/// Random SPD matrix M M^T + delta I with condition number about cond.
-MatX randomSpd(int n, double cond, std::mt19937& rng) {
-  std::normal_distribution<double> N(0, 1);
-  MatX M(n, n);
-  for (int i = 0; i < n * n; ++i) M.data()[i] = N(rng);
-  Eigen::HouseholderQR<MatX> qr(M);
-  const MatX Q = qr.householderQ();
-  VecX ev(n);
-  for (int i = 0; i < n; ++i) ev(i) = std::pow(cond, n > 1 ? double(i) / (n - 1) : 0.0);
-  return Q * ev.asDiagonal() * Q.transpose();
-}
-
-MatX randomMatrix(int rows, int cols, std::mt19937& rng) {
-  std::normal_distribution<double> N(0, 1);
-  MatX M(rows, cols);
-  for (int i = 0; i < rows * cols; ++i) M.data()[i] = N(rng);
-  return M;
-}
-
-/// A random feasible QP built around a known feasible point x_f: b_eq = A_eq x_f, and
-/// b_in = A_in x_f - slack with a third of the slacks zero. g pulls the unconstrained minimum
-/// far from x_f so that many inequalities are active.
-DenseQp randomFeasibleQp(int n, int m_eq, int m_in, std::mt19937& rng) {
-  std::uniform_real_distribution<double> U(0, 1);
-  DenseQp qp;
-  qp.H = randomSpd(n, std::pow(10.0, 1 + 3 * U(rng)), rng);
-  qp.g = 10 * randomMatrix(n, 1, rng);
-  const VecX x_f = randomMatrix(n, 1, rng);
-  qp.A_eq = randomMatrix(m_eq, n, rng);
-  qp.b_eq = qp.A_eq * x_f;
-  qp.A_in = randomMatrix(m_in, n, rng);
-  qp.b_in = qp.A_in * x_f;
-  for (int i = 0; i < m_in; ++i)
-    if (U(rng) > 1.0 / 3) qp.b_in(i) -= U(rng);
-  return qp;
-}
-
 /// KKT conditions at r: stationarity, primal feasibility, y_in >= 0, complementarity, and the
 /// active set agreeing with the multipliers.
 void expectKkt(const DenseQp& qp, const QpResult& r, double tol) {
@@ -137,7 +34,8 @@ void expectKkt(const DenseQp& qp, const QpResult& r, double tol) {
   const double scale = 1 + (qp.H * x).cwiseAbs().maxCoeff() + qp.g.cwiseAbs().maxCoeff();
   EXPECT_LT(stat.cwiseAbs().maxCoeff(), tol * scale) << "stationarity";
   if (qp.A_eq.rows() > 0)
-    EXPECT_LT((qp.A_eq * x - qp.b_eq).cwiseAbs().maxCoeff(), tol * (1 + qp.b_eq.cwiseAbs().maxCoeff()))
+    EXPECT_LT((qp.A_eq * x - qp.b_eq).cwiseAbs().maxCoeff(),
+              tol * (1 + qp.b_eq.cwiseAbs().maxCoeff()))
         << "equalities";
   if (qp.A_in.rows() == 0) return;
   const VecX s = qp.A_in * x - qp.b_in;
@@ -306,8 +204,8 @@ TEST(DenseQp, RandomFeasibleQpsAgreeWithIpopt) {
     const int m_eq = std::uniform_int_distribution<int>(0, n / 3)(rng);
     const int m_in = std::uniform_int_distribution<int>(0, 3 * n)(rng);
     const DenseQp qp = randomFeasibleQp(n, m_eq, m_in, rng);
-    SCOPED_TRACE(testing::Message() << "trial " << trial << ": n " << n << ", m_eq " << m_eq
-                                    << ", m_in " << m_in);
+    SCOPED_TRACE(testing::Message()
+                 << "trial " << trial << ": n " << n << ", m_eq " << m_eq << ", m_in " << m_in);
     const QpResult r = solveDenseQp(qp);
     ASSERT_EQ(r.status, QpStatus::kOptimal) << r.message;
     expectKkt(qp, r, 1e-9);
@@ -318,8 +216,8 @@ TEST(DenseQp, RandomFeasibleQpsAgreeWithIpopt) {
     // Relative to the size of the objective's terms: Ipopt relaxes every bound by 1e-8 (its
     // bound_relax_factor) and stops about 1e-7 outside the feasible set, which lowers its
     // objective by (multiplier x violation) ~ 1e-6 where f is a small difference of large terms.
-    const double f_scale = std::max({1.0, std::abs(ip.objective), std::abs(qp.g.dot(ip.x)),
-                                     0.5 * ip.x.dot(qp.H * ip.x)});
+    const double f_scale = std::max(
+        {1.0, std::abs(ip.objective), std::abs(qp.g.dot(ip.x)), 0.5 * ip.x.dot(qp.H * ip.x)});
     EXPECT_LT(std::abs(r.objective - ip.objective), 1e-6 * f_scale);
   }
   EXPECT_GT(total_active, 100);  // the cases exercise the active set, not just equalities
