@@ -6,6 +6,8 @@
 //   BM_DenseQp_skinbot/n/m_eq/m_in/g_scale: solveDenseQp; g_scale 10 leaves most of n
 //     inequalities active (the hard case), 1 fewer. Counters: qp_iterations (additions, dual and
 //     partial steps), active (active inequalities at the solution).
+//   BM_DenseQpFewActive_skinbot/n/m_eq/m_in: the feasible point near the unconstrained minimum
+//     (random_qp.h randomQpNearOptimum), so that few inequalities end active.
 //   BM_DenseQp_ipopt/n/m_eq/m_in/g_scale: the same QP through motion/ipopt_solver (dense Jacobian
 //   and
 //     Hessian, MUMPS), for scale; counter ipopt_iterations.
@@ -62,6 +64,26 @@ void BM_DenseQp_ipopt(benchmark::State& state) {
   if (!r.success) state.SkipWithError(r.status.c_str());
   state.counters["ipopt_iterations"] = r.iterations;
 }
+/// Few active inequalities: the feasible point 0.05 (per entry) from the unconstrained minimum.
+void BM_DenseQpFewActive_skinbot(benchmark::State& state) {
+  std::mt19937 rng(1234);
+  const DenseQp qp =
+      randomQpNearOptimum(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)),
+                          static_cast<int>(state.range(2)), 0.05, rng);
+  QpResult r;
+  for (auto _ : state) {
+    r = solveDenseQp(qp);
+    benchmark::DoNotOptimize(r.x.data());
+  }
+  if (r.status != QpStatus::kOptimal) state.SkipWithError(r.message.c_str());
+  state.counters["qp_iterations"] = r.iterations;
+  state.counters["active"] = static_cast<double>(r.active_in.size());
+}
+BENCHMARK(BM_DenseQpFewActive_skinbot)
+    ->Args({100, 10, 200})
+    ->Args({200, 20, 400})
+    ->Unit(benchmark::kMicrosecond);
+
 BENCHMARK(BM_DenseQp_ipopt)->Args({100, 10, 200, 10})->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -243,8 +243,16 @@ QpResult solveDenseQp(const DenseQp& qp, const QpOptions& options) {
         return res;
       }
     }
-    w.J.setIdentity(n, n);
-    llt.matrixU().solveInPlace(w.J);  // L^T J = I
+    // J = L^-T is upper triangular: column j solves L^T(0..j, 0..j) y = e_j (a third of the
+    // work of a triangular solve against the full identity).
+    w.J.setZero(n, n);
+    for (int j = 0; j < n; ++j) {
+      w.J(j, j) = 1.0;
+      w.R.topLeftCorner(j + 1, j + 1)
+          .transpose()
+          .triangularView<Eigen::Upper>()
+          .solveInPlace(w.J.col(j).head(j + 1));
+    }
     x = -llt.solve(qp.g);
   }
   w.d.resize(n);

@@ -49,4 +49,22 @@ inline DenseQp randomFeasibleQp(int n, int m_eq, int m_in, std::mt19937& rng, do
   return qp;
 }
 
+/// A random feasible QP whose feasible point x_f lies `offset` (standard deviation per entry)
+/// from the unconstrained minimum x_u = -H^-1 g: b_eq = A_eq x_f, b_in = A_in x_f - U(0, 1).
+/// Rows with a^T (x_f - x_u) > slack are violated at x_u, so a small offset leaves few active
+/// inequalities at the solution (about 10 of 200 for n = 100 and offset 0.05).
+inline DenseQp randomQpNearOptimum(int n, int m_eq, int m_in, double offset, std::mt19937& rng) {
+  std::uniform_real_distribution<double> U(0, 1);
+  DenseQp qp;
+  qp.H = randomSpd(n, std::pow(10.0, 1 + 3 * U(rng)), rng);
+  qp.g = randomMatrix(n, 1, rng);
+  const VecX x_f = -qp.H.llt().solve(qp.g) + offset * randomMatrix(n, 1, rng);
+  qp.A_eq = randomMatrix(m_eq, n, rng);
+  qp.b_eq = qp.A_eq * x_f;
+  qp.A_in = randomMatrix(m_in, n, rng);
+  qp.b_in = qp.A_in * x_f;
+  for (int i = 0; i < m_in; ++i) qp.b_in(i) -= U(rng);
+  return qp;
+}
+
 }  // namespace skinbot::motion
