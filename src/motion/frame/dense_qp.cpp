@@ -271,6 +271,7 @@ QpResult solveDenseQp(const DenseQp& qp, const QpOptions& options) {
     res.status = status;
     res.message = std::move(message);
     res.iterations = iterations;
+    res.active_in.reserve(w.q);
     for (int j = 0; j < w.q; ++j) {
       const int id = w.active[j];
       if (id < m_eq) {
