@@ -198,7 +198,7 @@ TEST(DenseQp, StatusNames) {
 TEST(DenseQp, RandomFeasibleQpsAgreeWithIpopt) {
   std::mt19937 rng(2026);
   std::uniform_int_distribution<int> size(5, 60);
-  int total_active = 0;
+  int total_active = 0, total_steps = 0, total_added = 0;
   for (int trial = 0; trial < 24; ++trial) {
     const int n = size(rng);
     const int m_eq = std::uniform_int_distribution<int>(0, n / 3)(rng);
@@ -210,6 +210,8 @@ TEST(DenseQp, RandomFeasibleQpsAgreeWithIpopt) {
     ASSERT_EQ(r.status, QpStatus::kOptimal) << r.message;
     expectKkt(qp, r, 1e-9);
     total_active += static_cast<int>(r.active_in.size());
+    total_steps += r.iterations;
+    total_added += static_cast<int>(r.active_in.size()) + m_eq;
     const IpoptResult ip = solveWithIpoptTight(qp);
     ASSERT_TRUE(ip.success) << ip.status;
     EXPECT_LT((r.x - ip.x).norm(), 1e-6 * std::max(1.0, ip.x.norm()));
@@ -221,6 +223,7 @@ TEST(DenseQp, RandomFeasibleQpsAgreeWithIpopt) {
     EXPECT_LT(std::abs(r.objective - ip.objective), 1e-6 * f_scale);
   }
   EXPECT_GT(total_active, 100);  // the cases exercise the active set, not just equalities
+  EXPECT_GT(total_steps, total_added + 50);  // and partial / dual steps that drop constraints
 }
 
 TEST(DenseQp, RandomInfeasibleQpsAreInfeasibleForIpoptToo) {
