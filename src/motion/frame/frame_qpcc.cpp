@@ -79,8 +79,10 @@ void validate(const cp::CondensedFrame& cf, const FrameQpccInput& in, const Fram
       throwBadInput(w + "torque limit of joint " + std::to_string(j) + " must be >= 0");
   if (!(in.friction_mu >= 0)) throwBadInput(w + "friction_mu must be >= 0");
   if (!(in.timestep_s > 0)) throwBadInput(w + "timestep_s must be > 0");
-  if (!(o.slack_weight > 0) || !(o.tikhonov > 0) || o.max_rounds < 1)
-    throwBadInput(w + "options: slack_weight > 0, tikhonov > 0 and max_rounds >= 1 expected");
+  if (!(o.slack_weight > 0) || !(o.tikhonov > 0) || !(o.tikhonov_floor > 0) || o.max_rounds < 1)
+    throwBadInput(w +
+                  "options: slack_weight > 0, tikhonov > 0, tikhonov_floor > 0 and "
+                  "max_rounds >= 1 expected");
   for (int k = 0; k < np; ++k) {
     const QpccPatch& p = in.patches[static_cast<size_t>(k)];
     const std::string pk = w + "patch " + std::to_string(k);
@@ -261,12 +263,11 @@ void roundConstraints(const Maps& m, const FrameQpccInput& in,
         eq.add(P.row(2).transpose(), p.ground_height_m - p0.z());
         break;
       case PatchLabel::kSliding: {
+        // Height held; the tangential motion is free (its direction is checked by the next
+        // labelling: the force leaves a sliding patch one degree of freedom, F_n, so holding the
+        // motion across u as well would over-determine the frame).
         const Vec2 u = slip[static_cast<size_t>(k)];
-        const Vec2 t(-u.y(), u.x());
-        const Vec2 rel0 = p0.head<2>() - p.p_start.head<2>();
         eq.add(P.row(2).transpose(), p.ground_height_m - p0.z());
-        eq.add((t.x() * P.row(0) + t.y() * P.row(1)).transpose(), -t.dot(rel0));
-        ineq.add((u.x() * P.row(0) + u.y() * P.row(1)).transpose(), -u.dot(rel0));
         const double kf = mu / std::max(std::abs(u.x()) + std::abs(u.y()), 1e-300);
         VecX fx = VecX::Zero(n), fy = VecX::Zero(n);
         fx[c] = 1, fx[c + 2] = -1, fx[c + 4] = kf * u.x();
@@ -325,6 +326,20 @@ std::vector<PatchLabel> relabel(const Maps& m, const FrameQpccInput& in,
   return out;
 }
 
+/// The Tikhonov diagonal: per block (torques, pyramid coefficients, slacks) tikhonov x the
+/// block's mean diagonal of the objective's Hessian, at least tikhonov_floor.
+VecX tikhonovDiagonal(const MatX& H, const Maps& m, const FrameQpccOptions& o) {
+  VecX t(m.n);
+  const int starts[] = {0, m.nj, m.nj + 5 * m.np, m.n};
+  for (int b = 0; b < 3; ++b) {
+    const int len = starts[b + 1] - starts[b];
+    if (len == 0) continue;
+    const double mean = H.diagonal().segment(starts[b], len).cwiseAbs().mean();
+    t.segment(starts[b], len).setConstant(std::max(o.tikhonov * mean, o.tikhonov_floor));
+  }
+  return t;
+}
+
 }  // namespace
 
 FrameQpccResult solveFrameQpcc(const cp::CondensedFrame& cf, const FrameQpccInput& in,
@@ -339,7 +354,7 @@ FrameQpccResult solveFrameQpcc(const cp::CondensedFrame& cf, const FrameQpccInpu
   const Maps m = buildMaps(cf, in);
   const std::vector<Term> terms = objectiveTerms(m, in, opt.weights);
   DenseQp qp;
-  qp.H = opt.tikhonov * MatX::Identity(m.n, m.n);
+  qp.H = MatX::Zero(m.n, m.n);
   qp.g = VecX::Zero(m.n);
   double cst = 0;
   for (const Term& t : terms) {
@@ -348,6 +363,17 @@ FrameQpccResult solveFrameQpcc(const cp::CondensedFrame& cf, const FrameQpccInpu
     cst += t.w * t.r0.squaredNorm();
   }
   for (int e = 0; e < m.ne; ++e) qp.g[m.s(e)] += opt.slack_weight;
+  // Tikhonov per block (torques, pyramid coefficients, slacks): relative to the block's mean
+  // diagonal, with a floor.
+  const VecX tik = tikhonovDiagonal(qp.H, m, opt);
+  qp.H.diagonal() += tik;
+  // Jacobi scaling z = D zs (unit diagonal): the torque and force blocks differ by orders of
+  // magnitude (torques move the skeleton, forces mostly the soft skin), which the dual
+  // active-set method's dependency tests would otherwise see.
+  const VecX D = qp.H.diagonal().cwiseSqrt().cwiseInverse();
+  DenseQp sqp;
+  sqp.H = D.asDiagonal() * qp.H * D.asDiagonal();
+  sqp.g = D.cwiseProduct(qp.g);
   double setup_s = nowSeconds() - t_build;
 
   std::vector<PatchLabel> labels(static_cast<size_t>(m.np), PatchLabel::kFree);
@@ -361,7 +387,12 @@ FrameQpccResult solveFrameQpcc(const cp::CondensedFrame& cf, const FrameQpccInpu
   for (int r = 0; r < opt.max_rounds; ++r) {
     const double t0 = nowSeconds();
     roundConstraints(m, in, labels, slip, qp);
-    const QpResult qr = solveDenseQp(qp, opt.qp);
+    sqp.A_eq = qp.A_eq * D.asDiagonal();
+    sqp.b_eq = qp.b_eq;
+    sqp.A_in = qp.A_in * D.asDiagonal();
+    sqp.b_in = qp.b_in;
+    QpResult qr = solveDenseQp(sqp, opt.qp);
+    qr.x = D.cwiseProduct(qr.x);
     QpccRound round;
     round.labels = labels;
     round.status = qr.status;
@@ -372,8 +403,10 @@ FrameQpccResult solveFrameQpcc(const cp::CondensedFrame& cf, const FrameQpccInpu
     res.rounds.push_back(round);
     res.status = qr.status;
     if (qr.status != QpStatus::kOptimal) {
-      res.failure = "QPCC round " + std::to_string(r) + ": QP " + qpStatusName(qr.status) +
-                    (qr.message.empty() ? "" : ": " + qr.message);
+      std::string letters;
+      for (PatchLabel l : labels) letters.push_back(patchLabelLetter(l));
+      res.failure = "QPCC round " + std::to_string(r) + " (labels " + letters + "): QP " +
+                    qpStatusName(qr.status) + (qr.message.empty() ? "" : ": " + qr.message);
       break;
     }
     z = qr.x;
@@ -427,7 +460,7 @@ FrameQpccResult solveFrameQpcc(const cp::CondensedFrame& cf, const FrameQpccInpu
   }
   res.term_slack = opt.slack_weight * res.slack_total;
   res.objective = res.term_smoothness + res.term_follow + res.term_orientation + res.term_torque +
-                  res.term_no_sliding + res.term_slack + 0.5 * opt.tikhonov * z.squaredNorm();
+                  res.term_no_sliding + res.term_slack + 0.5 * z.dot(tik.cwiseProduct(z));
   return res;
 }
 

@@ -18,8 +18,12 @@
 ///   a_tau |tau - tau_prev|^2
 ///   a_C   sum over supporting (scheduled-stance) patches |(p_k+,xy - p_k,xy) / dt|^2
 ///   + slack_weight sum s_e  (elastic COP, an exact penalty: s = 0 whenever the COP can be met)
-///   + tikhonov/2 |z|^2       (H symmetric positive definite; default 1e-8 in each variable's
-///                             units: (N·m)^-2, N^-2, (m·N)^-2 times the objective's unit)
+///   + 1/2 z' T z             (Tikhonov, so H is symmetric positive definite: T diagonal, per
+///                             block of z (torques, coefficients, slacks) tikhonov = 1e-6 times
+///                             the block's mean diagonal of the objective's Hessian, at least
+///                             tikhonov_floor = 1e-12)
+/// The QP is solved Jacobi-scaled (unit diagonal of H): torque and force columns differ by
+/// orders of magnitude.
 /// Hard constraints: |tau_j| <= U_j for every joint with a motor limit U_j > 0 (limit 0 =
 /// unlimited, as in the coupled step); the COP rows, for each edge e of the scheduled support
 /// polygon (inward unit normal n_e, offset d_e):  sum_k F_n,k (n_e . p_k - d_e) + s_e >= 0,
@@ -29,10 +33,11 @@
 /// scheduled-stance patch (p_k+ = (p_k,xy, ground height)) with a free force (the constraint
 /// force, read after the solve). Then per patch:
 ///   static   fixed; stays static while F_n > 0 and |F_t,x| + |F_t,y| < mu F_n (the QP's pyramid)
-///   sliding  height fixed, no motion across the slip direction u, motion along u >= 0; force
-///            on the pyramid opposing u: F_t = -mu F_n u / |u|_1 (|F_t| = mu F_n along an axis),
-///            c >= 0; becomes static when it stops moving along u (<= 1e-12 m), breaking when
-///            F_n <= 0. A static patch that leaves the pyramid slides with u = -F_t / |F_t|.
+///   sliding  height fixed, tangential motion free; force on the pyramid opposing the slip
+///            direction u: F_t = -mu F_n u / |u|_1 (|F_t| = mu F_n along an axis), c >= 0;
+///            becomes static when it does not move along u (<= 1e-9 m in the step), breaking
+///            when F_n <= 0. A static patch that leaves the pyramid slides with u = -F_t / |F_t|
+///            (u is kept for the frame's later rounds).
 ///   breaking F_n <= 0: released, c_k = 0, position free; becomes static again when its
 ///            end-of-step height falls below its ground height by more than the tolerance.
 ///   free     not scheduled to stand this frame: c_k = 0.
@@ -88,9 +93,10 @@ struct FrameQpccInput {
 
 struct FrameQpccOptions {
   FrameWeights weights;
-  double slack_weight = 1e6;              ///< per m·N of COP violation (an exact penalty; > 0)
-  double tikhonov = 1e-8;                 ///< added to H's diagonal (> 0)
-  int max_rounds = 10;                    ///< QPs per frame (>= 1)
+  double slack_weight = 1e6;      ///< per m·N of COP violation (an exact penalty; > 0)
+  double tikhonov = 1e-6;         ///< Tikhonov relative to each block's mean diagonal (> 0)
+  double tikhonov_floor = 1e-12;  ///< smallest Tikhonov entry (objective units per unit², > 0)
+  int max_rounds = 10;            ///< QPs per frame (>= 1)
   double penetration_tolerance_m = 1e-5;  ///< a released patch deeper than this is fixed again
   QpOptions qp;
 };

@@ -1,0 +1,128 @@
+// The frame-by-frame pass (motion/frame/frame_by_frame) on the beetle at a coarse skin, built
+// the way the motion stage builds it (design::designRobot, design::toCoupledModel, the sole
+// patches as contact groups): standing, following its rest pose.
+#include "motion/frame/frame_by_frame.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "design/design_robot.h"
+#include "design/robot_spec.h"
+#include "design/to_coupled_model.h"
+
+namespace {
+
+using namespace skinbot;
+
+struct Beetle {
+  design::DesignedRobot design;
+  physics::coupling::CoupledModel model;
+  std::vector<physics::coupling::ContactGroup> groups;
+  VecX q0;
+};
+
+const Beetle& beetle() {
+  static const Beetle b = [] {
+    Beetle out;
+    const design::RobotSpec r = design::loadRobot(std::filesystem::path(SKINBOT_SOURCE_DIR) /
+                                                  "robots" / "beetle" / "robot.toml");
+    design::DesignOptions o;
+    o.skin_vertices = 1200;
+    o.skeletal_line = false;
+    o.fabrication = false;
+    out.design = design::designRobot(r, o);
+    out.model = design::toCoupledModel(out.design);
+    out.groups = design::soleContactGroups(out.design, out.model.skin.vertex_mass_kg);
+    out.q0 = design::restConfiguration(out.design.robot);
+    return out;
+  }();
+  return b;
+}
+
+/// All feet standing for `frames` frames at the model's time step.
+motion::GaitPlan standingPlan(const design::DesignedRobot& d, int frames, double dt) {
+  motion::GaitPlan plan;
+  plan.gait = "stand";
+  plan.timestep_s = dt;
+  plan.frames = frames;
+  for (const auto& s : d.soles) {
+    bool known = false;
+    for (const auto& f : plan.feet) known = known || f.foot_link == s.foot_link;
+    if (known) continue;
+    motion::FootPlan f;
+    f.leg = s.leg;
+    f.foot_link = s.foot_link;
+    f.stance.assign(static_cast<size_t>(frames), 1);
+    f.p_WSole.assign(static_cast<size_t>(frames), Vec3(s.p_WC.x(), s.p_WC.y(), 0));
+    plan.feet.push_back(f);
+  }
+  return plan;
+}
+
+TEST(FrameByFrame, BeetleStandsTenFramesWithinTheMotorLimitsAndTheSupportPolygon) {
+  const Beetle& b = beetle();
+  ASSERT_EQ(b.groups.size(), 20u) << "5 sole patches per foot";
+  const int frames = 11;  // 10 steps
+  const motion::GaitPlan plan = standingPlan(b.design, frames, b.model.timestep_s);
+  ASSERT_EQ(plan.feet.size(), 4u);
+  const std::vector<VecX> qbar(static_cast<size_t>(frames), b.q0);
+  const auto res = motion::runFrameByFrame(b.model, b.q0, b.design.skinning, b.groups, plan, qbar);
+  ASSERT_TRUE(res.failure.empty()) << res.failure;
+  ASSERT_EQ(static_cast<int>(res.frames.size()), frames - 1);
+  const int nj = b.model.skeleton.numJoints();
+  int converged = 0;
+  const double weight_n = (b.model.skeleton.totalMass() + b.model.skin.total_mass_kg) * 9.81;
+  for (const auto& fr : res.frames) {
+    SCOPED_TRACE("frame " + std::to_string(fr.frame));
+    ASSERT_TRUE(fr.q.allFinite());
+    ASSERT_TRUE(fr.tau_nm.allFinite());
+    for (int j = 0; j < nj; ++j) {
+      const double U = b.model.skeleton.links[static_cast<size_t>(j + 1)].torque_limit_nm;
+      if (U > 0) EXPECT_LE(std::abs(fr.tau_nm[j]), U * (1 + 1e-9)) << "joint " << j;
+    }
+    EXPECT_TRUE(fr.has_cop);
+    EXPECT_GT(fr.cop_margin_m, 0.0) << "QP COP inside the scheduled polygon";
+    EXPECT_LT(fr.slack_total, 1e-9);
+    EXPECT_TRUE(fr.step_has_cop);
+    EXPECT_GT(fr.step_cop_margin_m, 0.0) << "the step's COP inside too";
+    // The QP's patch forces against the step's (per-vertex exact Coulomb cone, full Newton
+    // solve): within 1 N per patch (patch forces are 1-3 N) and 5 % of the weight in total.
+    EXPECT_LT(fr.force_diff_max_n, 1.0);
+    EXPECT_LT(fr.total_force_diff_n, 0.05 * weight_n);
+    // Standing: the root stays within 5 mm of the rest pose, the joints within 1 degree.
+    EXPECT_LT((fr.q.head<3>() - b.q0.head<3>()).norm(), 0.005);
+    EXPECT_LT((fr.q.tail(nj) - b.q0.tail(nj)).cwiseAbs().maxCoeff(), 1.0 * M_PI / 180);
+    converged += fr.converged;
+    if (!fr.converged)
+      for (const auto& r : fr.round_log) {
+        std::string l;
+        for (auto x : r.labels) l.push_back(motion::patchLabelLetter(x));
+        std::printf("  round %s %s obj %.6g\n", l.c_str(), motion::qpStatusName(r.status),
+                    r.objective);
+      }
+    std::printf(
+        "frame %d: labels %s rounds %d  QP Fn %.3f N  step Fn %.3f N  |dF|max %.3f N  "
+        "|dF|sum %.3f N  COP margin %.4f / step %.4f m  tau max %.3f N·m  cond %.2f ms "
+        "(asm %.2f fac %.2f sol %.2f)  QP %.2f ms  step %.1f ms\n",
+        fr.frame, fr.labels.c_str(), fr.rounds, fr.qp_normal_force_n, fr.step_normal_force_n,
+        fr.force_diff_max_n, fr.total_force_diff_n, fr.cop_margin_m, fr.step_cop_margin_m,
+        fr.tau_nm.cwiseAbs().maxCoeff(), 1e3 * fr.condense_s, 1e3 * fr.assembly_s,
+        1e3 * fr.factorization_s, 1e3 * fr.solve_s, 1e3 * fr.qp_s, 1e3 * fr.step_s);
+    std::printf("  root moved %.3f mm, joints max %.4f deg from rest\n",
+                1e3 * (fr.q.head<3>() - b.q0.head<3>()).norm(),
+                (fr.q.tail(nj) - b.q0.tail(nj)).cwiseAbs().maxCoeff() * 180 / M_PI);
+  }
+  // Labels that cycle (a patch toggling static / sliding) end a frame unconverged.
+  EXPECT_GE(converged, 8) << "frames whose labels repeated";
+  std::printf(
+      "median per frame %.2f ms: condensation %.2f (assembly %.2f, factorization %.2f, "
+      "solve %.2f), QP %.2f; step %.1f ms\n",
+      1e3 * res.median_frame_s, 1e3 * res.median_condense_s, 1e3 * res.median_assembly_s,
+      1e3 * res.median_factorization_s, 1e3 * res.median_solve_s, 1e3 * res.median_qp_s,
+      1e3 * res.median_step_s);
+}
+
+}  // namespace
