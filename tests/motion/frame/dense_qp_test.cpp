@@ -137,7 +137,8 @@ void expectKkt(const DenseQp& qp, const QpResult& r, double tol) {
   const double scale = 1 + (qp.H * x).cwiseAbs().maxCoeff() + qp.g.cwiseAbs().maxCoeff();
   EXPECT_LT(stat.cwiseAbs().maxCoeff(), tol * scale) << "stationarity";
   if (qp.A_eq.rows() > 0)
-    EXPECT_LT((qp.A_eq * x - qp.b_eq).cwiseAbs().maxCoeff(), tol * (1 + qp.b_eq.cwiseAbs().maxCoeff()))
+    EXPECT_LT((qp.A_eq * x - qp.b_eq).cwiseAbs().maxCoeff(),
+              tol * (1 + qp.b_eq.cwiseAbs().maxCoeff()))
         << "equalities";
   if (qp.A_in.rows() == 0) return;
   const VecX s = qp.A_in * x - qp.b_in;
@@ -306,8 +307,8 @@ TEST(DenseQp, RandomFeasibleQpsAgreeWithIpopt) {
     const int m_eq = std::uniform_int_distribution<int>(0, n / 3)(rng);
     const int m_in = std::uniform_int_distribution<int>(0, 3 * n)(rng);
     const DenseQp qp = randomFeasibleQp(n, m_eq, m_in, rng);
-    SCOPED_TRACE(testing::Message() << "trial " << trial << ": n " << n << ", m_eq " << m_eq
-                                    << ", m_in " << m_in);
+    SCOPED_TRACE(testing::Message()
+                 << "trial " << trial << ": n " << n << ", m_eq " << m_eq << ", m_in " << m_in);
     const QpResult r = solveDenseQp(qp);
     ASSERT_EQ(r.status, QpStatus::kOptimal) << r.message;
     expectKkt(qp, r, 1e-9);
@@ -318,8 +319,8 @@ TEST(DenseQp, RandomFeasibleQpsAgreeWithIpopt) {
     // Relative to the size of the objective's terms: Ipopt relaxes every bound by 1e-8 (its
     // bound_relax_factor) and stops about 1e-7 outside the feasible set, which lowers its
     // objective by (multiplier x violation) ~ 1e-6 where f is a small difference of large terms.
-    const double f_scale = std::max({1.0, std::abs(ip.objective), std::abs(qp.g.dot(ip.x)),
-                                     0.5 * ip.x.dot(qp.H * ip.x)});
+    const double f_scale = std::max(
+        {1.0, std::abs(ip.objective), std::abs(qp.g.dot(ip.x)), 0.5 * ip.x.dot(qp.H * ip.x)});
     EXPECT_LT(std::abs(r.objective - ip.objective), 1e-6 * f_scale);
   }
   EXPECT_GT(total_active, 100);  // the cases exercise the active set, not just equalities

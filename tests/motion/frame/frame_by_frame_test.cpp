@@ -9,57 +9,18 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "design/design_robot.h"
-#include "design/robot_spec.h"
-#include "design/to_coupled_model.h"
+#include "core/error.h"
+#include "motion/frame/beetle_fixture.h"
 
 namespace {
 
 using namespace skinbot;
-
-struct Beetle {
-  design::DesignedRobot design;
-  physics::coupling::CoupledModel model;
-  std::vector<physics::coupling::ContactGroup> groups;
-  VecX q0;
-};
+using test::Beetle;
+using test::standingPlan;
 
 const Beetle& beetle() {
-  static const Beetle b = [] {
-    Beetle out;
-    const design::RobotSpec r = design::loadRobot(std::filesystem::path(SKINBOT_SOURCE_DIR) /
-                                                  "robots" / "beetle" / "robot.toml");
-    design::DesignOptions o;
-    o.skin_vertices = 1200;
-    o.skeletal_line = false;
-    o.fabrication = false;
-    out.design = design::designRobot(r, o);
-    out.model = design::toCoupledModel(out.design);
-    out.groups = design::soleContactGroups(out.design, out.model.skin.vertex_mass_kg);
-    out.q0 = design::restConfiguration(out.design.robot);
-    return out;
-  }();
+  static const Beetle b = test::buildBeetle(1200);
   return b;
-}
-
-/// All feet standing for `frames` frames at the model's time step.
-motion::GaitPlan standingPlan(const design::DesignedRobot& d, int frames, double dt) {
-  motion::GaitPlan plan;
-  plan.gait = "stand";
-  plan.timestep_s = dt;
-  plan.frames = frames;
-  for (const auto& s : d.soles) {
-    bool known = false;
-    for (const auto& f : plan.feet) known = known || f.foot_link == s.foot_link;
-    if (known) continue;
-    motion::FootPlan f;
-    f.leg = s.leg;
-    f.foot_link = s.foot_link;
-    f.stance.assign(static_cast<size_t>(frames), 1);
-    f.p_WSole.assign(static_cast<size_t>(frames), Vec3(s.p_WC.x(), s.p_WC.y(), 0));
-    plan.feet.push_back(f);
-  }
-  return plan;
 }
 
 TEST(FrameByFrame, BeetleStandsTenFramesWithinTheMotorLimitsAndTheSupportPolygon) {
@@ -123,6 +84,34 @@ TEST(FrameByFrame, BeetleStandsTenFramesWithinTheMotorLimitsAndTheSupportPolygon
       1e3 * res.median_frame_s, 1e3 * res.median_condense_s, 1e3 * res.median_assembly_s,
       1e3 * res.median_factorization_s, 1e3 * res.median_solve_s, 1e3 * res.median_qp_s,
       1e3 * res.median_step_s);
+}
+
+TEST(FrameByFrame, AFailingQpEndsThePassSayingWhichFrameAndWhy) {
+  const Beetle& b = beetle();
+  const motion::GaitPlan plan = standingPlan(b.design, 4, b.model.timestep_s);
+  const std::vector<VecX> qbar(4, b.q0);
+  motion::FrameByFrameOptions o;
+  o.qpcc.qp.max_iterations = 3;  // far fewer than the 60 equality rows of round 0
+  const auto res =
+      motion::runFrameByFrame(b.model, b.q0, b.design.skinning, b.groups, plan, qbar, o);
+  EXPECT_TRUE(res.frames.empty());
+  EXPECT_EQ(res.failed_frame, 0);
+  EXPECT_EQ(res.failed_status, motion::QpStatus::kIterationLimit);
+  EXPECT_EQ(res.failure.rfind("frame 0: QPCC round 0", 0), 0u) << res.failure;
+  EXPECT_NE(res.failure.find("iteration limit"), std::string::npos) << res.failure;
+}
+
+TEST(FrameByFrame, InconsistentInputsAreRejected) {
+  const Beetle& b = beetle();
+  const motion::GaitPlan plan = standingPlan(b.design, 3, b.model.timestep_s);
+  EXPECT_THROW((void)motion::runFrameByFrame(b.model, b.q0, b.design.skinning, b.groups, plan,
+                                             std::vector<VecX>(2, b.q0)),
+               Error);
+  motion::GaitPlan other = plan;
+  other.timestep_s *= 2;
+  EXPECT_THROW((void)motion::runFrameByFrame(b.model, b.q0, b.design.skinning, b.groups, other,
+                                             std::vector<VecX>(3, b.q0)),
+               Error);
 }
 
 }  // namespace
