@@ -86,6 +86,27 @@ TEST(FrameByFrame, BeetleStandsTenFramesWithinTheMotorLimitsAndTheSupportPolygon
       1e3 * res.median_step_s);
 }
 
+TEST(FrameByFrame, MotorLimitsBelowTheStandingTorquesAreHeldOnEveryFrame) {
+  const Beetle& b = beetle();
+  physics::coupling::CoupledModel weak = b.model;
+  constexpr double kLimit = 0.25;  // N·m; standing needs about 0.43 at the knees
+  for (size_t l = 1; l < weak.skeleton.links.size(); ++l)
+    weak.skeleton.links[l].torque_limit_nm = kLimit;
+  const int frames = 4;
+  const motion::GaitPlan plan = standingPlan(b.design, frames, weak.timestep_s);
+  const std::vector<VecX> qbar(static_cast<size_t>(frames), b.q0);
+  const auto res = motion::runFrameByFrame(weak, b.q0, b.design.skinning, b.groups, plan, qbar);
+  ASSERT_TRUE(res.failure.empty()) << res.failure;
+  ASSERT_EQ(static_cast<int>(res.frames.size()), frames - 1);
+  int at_limit = 0;
+  for (const auto& fr : res.frames) {
+    EXPECT_LE(fr.tau_nm.cwiseAbs().maxCoeff(), kLimit * (1 + 1e-9)) << "frame " << fr.frame;
+    at_limit += fr.tau_nm.cwiseAbs().maxCoeff() > kLimit * (1 - 1e-6);
+  }
+  EXPECT_GE(at_limit, 1) << "the limit was meant to be active";
+  EXPECT_LE(res.torque_max_nm.maxCoeff(), kLimit * (1 + 1e-9));
+}
+
 TEST(FrameByFrame, AFailingQpEndsThePassSayingWhichFrameAndWhy) {
   const Beetle& b = beetle();
   const motion::GaitPlan plan = standingPlan(b.design, 4, b.model.timestep_s);
