@@ -107,6 +107,27 @@ TEST(FrameByFrame, MotorLimitsBelowTheStandingTorquesAreHeldOnEveryFrame) {
   EXPECT_LE(res.torque_max_nm.maxCoeff(), kLimit * (1 + 1e-9));
 }
 
+TEST(FrameByFrame, TheFollowTermPullsTowardsThePlansNextFrame) {
+  // The same first frame with the plan's next root 2 mm higher or lower (joints at rest, so the
+  // target is not reachable with the feet held: only its sign is checked; measured: the root
+  // ends 0.0008 mm higher with the higher target, the joints' follow rows resist the rest).
+  const Beetle& b = beetle();
+  const motion::GaitPlan plan = standingPlan(b.design, 2, b.model.timestep_s);
+  double z[2];
+  for (int s = 0; s < 2; ++s) {
+    std::vector<VecX> qbar(2, b.q0);
+    qbar[1][2] += (s == 0 ? 1 : -1) * 0.002;
+    const auto res =
+        motion::runFrameByFrame(b.model, b.q0, b.design.skinning, b.groups, plan, qbar);
+    ASSERT_TRUE(res.failure.empty()) << res.failure;
+    ASSERT_EQ(res.frames.size(), 1u);
+    z[s] = res.frames[0].q[2];
+  }
+  std::printf("root z after one frame: %.6f mm (plan +2 mm), %.6f mm (plan -2 mm)\n",
+              1e3 * (z[0] - b.q0[2]), 1e3 * (z[1] - b.q0[2]));
+  EXPECT_GT(z[0], z[1]);
+}
+
 TEST(FrameByFrame, AFailingQpEndsThePassSayingWhichFrameAndWhy) {
   const Beetle& b = beetle();
   const motion::GaitPlan plan = standingPlan(b.design, 4, b.model.timestep_s);
