@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -104,6 +105,27 @@ TEST(FrameQpcc, BlockJustAboveTheFrictionLimitSlidesOnTheCone) {
   EXPECT_NEAR(r.patch_end[0].z(), 0.0, 1e-12);
 }
 
+TEST(FrameQpcc, DiagonalSlopeUsesThePyramidNotTheCircle) {
+  // Down a slope along (1, 1) / sqrt 2 with tan(theta) = 0.9 mu: inside the Coulomb circle but
+  // outside the four-direction pyramid (|F_t|_1 = sqrt 2 |F_t|), so the QP lets it slide, with
+  // the pyramid's friction along the diagonal: |F_t| = mu F_n / sqrt 2.
+  const double mu = 0.5, theta = std::atan(0.9 * mu);
+  const std::vector<Vec3> x = {Vec3(0, 0, 0)};
+  const Vec3 g = kG * Vec3(std::sin(theta) / std::sqrt(2.0), std::sin(theta) / std::sqrt(2.0),
+                           -std::cos(theta));
+  const auto cf = pointMasses(x, g, {Vec3::Zero()}, MatX::Zero(3, 0));
+  const auto r = motion::solveFrameQpcc(cf, inputFor(x, 0, mu));
+  ASSERT_TRUE(r.ok) << r.failure;
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.labels[0], PatchLabel::kSliding);
+  EXPECT_LT((r.slip_dir[0] - Vec2(1, 1).normalized()).norm(), 1e-9);
+  const Vec3 F = r.patch_force[0];
+  EXPECT_NEAR(F.head<2>().norm(), mu * F.z() / std::sqrt(2.0), 1e-8 * F.z());
+  EXPECT_NEAR(r.c.head<4>().sum(), mu * r.c[4], 1e-8 * F.z());  // on the pyramid
+  EXPECT_GT(r.patch_end[0].x(), 0.0);
+  EXPECT_NEAR(r.patch_end[0].x(), r.patch_end[0].y(), 1e-12);
+}
+
 TEST(FrameQpcc, BlockPulledUpHarderThanItsWeightBreaksWithZeroForce) {
   const std::vector<Vec3> x = {Vec3(0, 0, 0)};
   const Vec3 g(0, 0, -kG);
@@ -160,6 +182,10 @@ TEST(FrameQpcc, CopConstraintActiveWithZeroSlackWhenFeasible) {
   EXPECT_NEAR(r.cop.x(), 0.3, 1e-8);  // on the edge x = 0.3
   EXPECT_NEAR(r.cop_margin_m, 0.0, 1e-8);
   EXPECT_NEAR(r.tau[0], 0.4 * mg, 1e-7);
+  // The reported objective (terms + slack + Tikhonov) is the last QP's with its constant.
+  EXPECT_NEAR(r.objective, r.rounds.back().objective, 1e-9 * std::max(1.0, r.objective));
+  // ... and differs from the weighted terms by the Tikhonov part only (1e-6 relative).
+  EXPECT_NEAR(r.objective, r.term_torque + r.term_slack, 2e-6 * std::max(1.0, r.objective));
   // Without the polygon the torque follows tau_prev and the COP goes to 0.1.
   t.in.support_polygon.clear();
   const auto free = motion::solveFrameQpcc(t.cf, t.in);
