@@ -327,15 +327,20 @@ std::vector<PatchLabel> relabel(const Maps& m, const FrameQpccInput& in,
 }
 
 /// The Tikhonov diagonal: per block (torques, pyramid coefficients, slacks) tikhonov x the
-/// block's mean diagonal of the objective's Hessian, at least tikhonov_floor.
+/// block's mean diagonal of the objective's Hessian (slacks: x slack_weight), at least
+/// tikhonov_floor.
 VecX tikhonovDiagonal(const MatX& H, const Maps& m, const FrameQpccOptions& o) {
   VecX t(m.n);
   const int starts[] = {0, m.nj, m.nj + 5 * m.np, m.n};
   for (int b = 0; b < 3; ++b) {
     const int len = starts[b + 1] - starts[b];
     if (len == 0) continue;
-    const double mean = H.diagonal().segment(starts[b], len).cwiseAbs().mean();
-    t.segment(starts[b], len).setConstant(std::max(o.tikhonov * mean, o.tikhonov_floor));
+    double scale = H.diagonal().segment(starts[b], len).cwiseAbs().mean();
+    // The slacks have no quadratic term: theirs is relative to their linear weight, which keeps
+    // the scaled gradient moderate (the penalty stays exact: the slack of an active COP row is
+    // fixed by the row, the quadratic term only moves its multiplier).
+    if (b == 2) scale = std::max(scale, o.slack_weight);
+    t.segment(starts[b], len).setConstant(std::max(o.tikhonov * scale, o.tikhonov_floor));
   }
   return t;
 }

@@ -20,7 +20,8 @@
 ///   + slack_weight sum s_e  (elastic COP, an exact penalty: s = 0 whenever the COP can be met)
 ///   + 1/2 z' T z             (Tikhonov, so H is symmetric positive definite: T diagonal, per
 ///                             block of z (torques, coefficients, slacks) tikhonov = 1e-6 times
-///                             the block's mean diagonal of the objective's Hessian, at least
+///                             the block's mean diagonal of the objective's Hessian (for the
+///                             slacks, which have none: 1e-6 x slack_weight), at least
 ///                             tikhonov_floor = 1e-12)
 /// The QP is solved Jacobi-scaled (unit diagonal of H): torque and force columns differ by
 /// orders of magnitude.
