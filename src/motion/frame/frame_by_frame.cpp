@@ -208,6 +208,9 @@ FrameByFrameResult runFrameByFrame(const cp::CoupledModel& model, const VecX& q0
     try {
       const cp::CoupledStepReport rep = cp::coupledStep(model, data, act, newton);
       rec.step_s = rep.total_s;
+      rec.step_stick = rep.stick_contacts;
+      rec.step_slide = rep.slide_contacts;
+      rec.step_saturated = rep.saturated_joints;
     } catch (const Error& e) {
       res.failure = "frame " + std::to_string(i) + ": coupled step: " + e.what();
       res.failed_frame = i;

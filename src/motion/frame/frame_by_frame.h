@@ -41,9 +41,11 @@ struct FrameRecord {
   Vec2 cop = Vec2::Zero();  ///< QP COP (m, W xy; patch positions at the frame start)
   double cop_margin_m = 0;  ///< of the QP COP in the scheduled polygon (m, + inside)
   bool step_has_cop = false;
-  Vec2 step_cop = Vec2::Zero();       ///< COP of the step's contact forces after the step (m)
-  double step_cop_margin_m = 0;       ///< in the same polygon (m)
-  std::vector<Vec2> support_polygon;  ///< scheduled: hull of the stance patches' vertices (m)
+  Vec2 step_cop = Vec2::Zero();        ///< COP of the step's contact forces after the step (m)
+  double step_cop_margin_m = 0;        ///< in the same polygon (m)
+  std::vector<Vec2> support_polygon;   ///< scheduled: hull of the stance patches' vertices (m)
+  int step_stick = 0, step_slide = 0;  ///< the step's sticking / sliding contact vertices
+  int step_saturated = 0;              ///< joints the step clamped to their motor limit
   std::string labels;  ///< one letter per patch (patchLabelLetter) of the accepted QP
   int rounds = 0;
   std::vector<QpccRound> round_log;  ///< per round: labels, QP status, objective, time

@@ -72,6 +72,8 @@ TEST(FrameByFrame, BeetleStandsTenFramesWithinTheMotorLimitsAndTheSupportPolygon
         fr.force_diff_max_n, fr.total_force_diff_n, fr.cop_margin_m, fr.step_cop_margin_m,
         fr.tau_nm.cwiseAbs().maxCoeff(), 1e3 * fr.condense_s, 1e3 * fr.assembly_s,
         1e3 * fr.factorization_s, 1e3 * fr.solve_s, 1e3 * fr.qp_s, 1e3 * fr.step_s);
+    EXPECT_EQ(fr.step_saturated, 0) << "the QP's torques are within the limits";
+    std::printf("  step: %d stick, %d slide vertices\n", fr.step_stick, fr.step_slide);
     std::printf("  root moved %.3f mm, joints max %.4f deg from rest\n",
                 1e3 * (fr.q.head<3>() - b.q0.head<3>()).norm(),
                 (fr.q.tail(nj) - b.q0.tail(nj)).cwiseAbs().maxCoeff() * 180 / M_PI);
