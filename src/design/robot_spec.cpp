@@ -577,6 +577,7 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
   }
   for (size_t i = 0; i < r.links.size(); ++i)
     sums[i].finish(r.links[i].mass_kg, r.links[i].p_WCom, r.links[i].I_Com_W);
+  readMotorOverrides(root, r);
   return r;
 }
 
@@ -596,7 +597,7 @@ physics::multibody::Model toMultibodyModel(const RobotSpec& r) {
     l.axis_J = s.axis_W;
     l.lower_rad = s.lower_rad;
     l.upper_rad = s.upper_rad;
-    l.torque_limit_nm = s.motor ? r.motor.torque_limit_nm : 0.0;
+    l.torque_limit_nm = jointTorqueLimit(r, s);
     l.mass_kg = std::max(s.mass_kg, 1e-6);
     l.p_LCom = s.p_WCom - s.p_WJ;
     l.I_Com_L = s.I_Com_W;

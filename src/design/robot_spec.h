@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/types.h"
+#include "io/config.h"
 #include "design/folding_region_spec.h"
 #include "design/skeletal_line.h"
 #include "design/skeleton_template.h"
@@ -69,6 +70,8 @@ struct SkeletonLink {
   double height_m = 0;                  ///< torso only: height (m)
   double lower_rad = 0, upper_rad = 0;  ///< joint limits
   bool motor = false;                   ///< driven by a servo (all joints of the templates are)
+  /// This joint's motor limit when a [[motor_override]] names it (N·m); 0 = the robot's [motor].
+  double torque_limit_override_nm = 0;
   // Mass properties (kg, m, kg·m²), world axes at rest, about the link's COM.
   double mass_kg = 0;
   Vec3 p_WCom = Vec3::Zero();
@@ -148,6 +151,16 @@ struct RobotSpec {
 /// With `load_mesh` false (used while generating the body mesh) the mesh is not read and
 /// the skin estimate and payload are zero.
 RobotSpec loadRobot(const std::filesystem::path& robot_toml, bool load_mesh = true);
+
+/// The torque limit of the motor at link l's joint (N·m): its [[motor_override]] or the
+/// robot's [motor] torque_limit_nm; 0 for a passive joint.
+double jointTorqueLimit(const RobotSpec& robot, const SkeletonLink& l);
+
+/// Reads the robot file's `[[motor_override]]` tables (`joint` = a motor joint's name,
+/// `torque_limit_nm` in [1e-3, 100]) into the links (the experiments' weak or strong motor at
+/// one joint). Throws Error(kBadInput) naming the table and key: an unknown or passive joint, a
+/// joint named twice, a limit out of range, an unknown key.
+void readMotorOverrides(const io::ConfigSection& root, RobotSpec& robot);
 
 /// Resolves a robot reference: an existing path to a robot.toml or its folder, or the
 /// name of a built-in robot (robots/<name>/robot.toml in the data directory).

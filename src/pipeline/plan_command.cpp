@@ -23,6 +23,7 @@
 #include "motion/alternation/alternation.h"
 #include "motion/arduino_sketch.h"
 #include "motion/baseline/kinematic_plan.h"
+#include "motion/feasibility.h"
 #include "motion/gait_synthesis.h"
 #include "motion/servo_compensation.h"
 #include "motion/servo_program.h"
@@ -167,6 +168,9 @@ int planCommand(const PlanArgs& args) {
   ai.coupled = &sr.model;
   ai.q0 = sr.q0;
   ai.vertex_link = sr.design.skinning;
+  ai.sole_groups = sr.sole_groups;
+  ai.frame_options.qpcc.weights = sc.planner.frame;
+  ai.frame_options.newton_iterations = sc.simulation.newton_iterations;
   ai.bare = bare;
   ai.with_skin = with_skin;
   ai.servo_targets = [&](const motion::SpacetimeResult& r) {
@@ -196,8 +200,38 @@ int planCommand(const PlanArgs& args) {
     ScopedStage st(times, "alternation");
     alt = motion::alternate(gait, feet, so, to, sc.alternation, ai);
   }
-  const motion::SpacetimeResult& plan = alt.rounds.back().plan;
-  const motion::TrackingResult& sim = alt.rounds.back().check;
+  // The result: the last round whose space-time solve succeeded (or the last round).
+  size_t best = alt.rounds.size() - 1;
+  while (best > 0 && !alt.rounds[best].plan.success) --best;
+  const motion::SpacetimeResult& plan = alt.rounds[best].plan;
+  const motion::TrackingResult& sim = alt.rounds[best].check;
+  std::vector<std::string> joint_names;
+  VecX limits(nj);
+  for (int j = 0; j < nj; ++j) {
+    joint_names.push_back(sr.model.skeleton.links[j + 1].joint_name);
+    limits(j) = sr.model.skeleton.links[j + 1].torque_limit_nm;
+  }
+  motion::FeasibilityVerdict verdict = motion::assessPlan(plan, sim, gait, joint_names, limits);
+  for (const motion::MotorDemand& d : alt.motor_demand) {
+    char detail[256], relax[256];
+    std::snprintf(detail, sizeof detail,
+                  "the space-time plan needs up to %.3g N·m of it on %d frames; the limit is %.3g N·m",
+                  d.need_nm, static_cast<int>(d.frames.size()), d.limit_nm);
+    std::snprintf(relax, sizeof relax,
+                  "a motor of at least %.3g N·m at this joint (+25%% margin), a folding region or a "
+                  "softer or thinner skin over it, or a lower speed / longer cycle",
+                  1.25 * d.need_nm);
+    verdict.binding.insert(verdict.binding.begin(),
+                           motion::BindingConstraint{"motor", joint_names[static_cast<size_t>(d.joint)],
+                                                     d.frames, d.need_nm - d.limit_nm, "N·m",
+                                                     detail, relax});
+  }
+  if (!plan.success)
+    verdict.binding.insert(verdict.binding.begin(),
+                           motion::BindingConstraint{"spacetime", "Ipopt", {}, 0, "",
+                                                     "the space-time solve ended with " + plan.status,
+                                                     "see the rounds table"});
+  verdict.feasible = verdict.binding.empty();
   double spacetime_s = 0;
   int spacetime_iterations = 0;
   for (const auto& r : alt.rounds) {
@@ -274,7 +308,11 @@ int planCommand(const PlanArgs& args) {
                               {"clamped_frames", program.clampedFrames()},
                               {"arduino_sketch", sketch}};
   summary["design_warnings"] = sr.design.warnings;
-  summary["per_frame_optimization_s"] = nullptr;  // frame-by-frame QPCC: motion part 2
+  summary["feasible"] = verdict.feasible;
+  summary["binding_constraints"] = bindingJson(verdict);
+  summary["result_round"] = static_cast<int>(best);
+  const json fbf = frameByFrameSummary(alt);
+  for (const auto& [k, v] : fbf.items()) summary[k] = v;
   if (sc.output.video && !rec.frames.empty()) {
     ScopedStage st(times, "video");
     summary["gl_renderer"] =
@@ -293,6 +331,13 @@ int planCommand(const PlanArgs& args) {
   io::writeFileAtomic(out / "summary.json", summary.dump(2) + "\n");
   log::setFileSink("");
   std::printf("%s\n", fs::absolute(out).lexically_normal().string().c_str());
+  if (!verdict.feasible) {
+    std::string why;
+    for (const auto& b : verdict.binding)
+      why += "\n  " + b.kind + (b.name.empty() ? "" : " (" + b.name + ")") + ": " + b.detail;
+    std::fprintf(stderr, "skinbot plan: no feasible plan; binding:%s\n", why.c_str());
+    return 1;
+  }
   return 0;
 }
 

@@ -23,7 +23,7 @@ std::vector<std::string> jointNames(const design::RobotSpec& robot) {
 
 double jointLimit(const design::RobotSpec& robot, int j) {
   const auto& l = robot.links[static_cast<size_t>(j + 1)];
-  return l.motor ? robot.motor.torque_limit_nm : 0.0;
+  return design::jointTorqueLimit(robot, l);
 }
 
 Vec2 rollPitchDeg(const VecX& q) {
@@ -74,6 +74,69 @@ json trackingFigures(const motion::TrackingResult& r, const design::RobotSpec& r
   return j;
 }
 
+json bindingJson(const motion::FeasibilityVerdict& v) {
+  json out = json::array();
+  for (const auto& b : v.binding) {
+    json j;
+    j["kind"] = b.kind;
+    j["name"] = b.name;
+    j["frame_count"] = static_cast<int>(b.frames.size());
+    if (!b.frames.empty()) {
+      j["first_frame"] = b.frames.front();
+      j["last_frame"] = b.frames.back();
+    }
+    if (b.frames.size() <= 50) j["frames"] = b.frames;
+    j["amount"] = std::round(b.amount * 1e4) / 1e4;
+    j["unit"] = b.unit;
+    j["detail"] = b.detail;
+    j["relax"] = b.relax;
+    out.push_back(j);
+  }
+  return out;
+}
+
+namespace {
+double medianOf(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+}  // namespace
+
+json frameByFrameSummary(const motion::AlternationResult& alt) {
+  std::vector<double> frame, asm_s, fac, sol, qp, step;
+  int rounds_max = 0, frames = 0;
+  for (const auto& r : alt.rounds) {
+    if (!r.has_frames) continue;
+    for (const auto& f : r.frames.frames) {
+      frame.push_back(f.frame_s);
+      asm_s.push_back(f.assembly_s);
+      fac.push_back(f.factorization_s);
+      sol.push_back(f.solve_s);
+      qp.push_back(f.qp_s);
+      step.push_back(f.step_s);
+      rounds_max = std::max(rounds_max, f.rounds);
+      ++frames;
+    }
+  }
+  json j;
+  if (frame.empty()) {
+    j["per_frame_optimization_s"] = nullptr;
+    j["per_frame_breakdown_s"] = nullptr;
+  } else {
+    j["per_frame_optimization_s"] = r4(medianOf(frame));
+    j["per_frame_breakdown_s"] = {{"assembly", r4(medianOf(asm_s))},
+                                  {"factorization", r4(medianOf(fac))},
+                                  {"condensation_solves", r4(medianOf(sol))},
+                                  {"qp_rounds", r4(medianOf(qp))},
+                                  {"coupled_step", r4(medianOf(step))}};
+  }
+  j["frame_qp_rounds_max"] = rounds_max;
+  j["frame_frames"] = frames;
+  return j;
+}
+
 json alternationJson(const motion::AlternationResult& alt, const design::RobotSpec& robot) {
   json rounds = json::array();
   for (const motion::AlternationRound& r : alt.rounds) {
@@ -88,6 +151,21 @@ json alternationJson(const motion::AlternationResult& alt, const design::RobotSp
     j["max_skin_torque_nm"] = r4(r.max_skin_torque_nm);
     j["seconds"] = r4(r.seconds);
     j["simulation"] = trackingFigures(r.check, robot);
+    if (r.has_frames) {
+      const auto& fb = r.frames;
+      json f;
+      f["frames_done"] = static_cast<int>(fb.frames.size());
+      f["failure"] = fb.failure.empty() ? json(nullptr) : json(fb.failure);
+      f["torque_max_nm"] = perJoint(robot, fb.torque_max_nm, 3);
+      f["force_diff_max_n"] = r4(fb.force_diff_max_n);
+      f["cop_margin_min_m"] = r4(fb.cop_margin_min_m);
+      f["median_frame_s"] = r4(fb.median_frame_s);
+      f["median_step_s"] = r4(fb.median_step_s);
+      int unconverged = 0;
+      for (const auto& fr : fb.frames) unconverged += fr.converged ? 0 : 1;
+      f["unconverged_frames"] = unconverged;
+      j["frame_by_frame"] = f;
+    }
     rounds.push_back(j);
   }
   return {{"rounds", rounds}, {"converged", alt.converged}, {"stop_reason", alt.stop_reason}};

@@ -9,6 +9,7 @@
 
 #include "design/robot_spec.h"
 #include "motion/alternation/alternation.h"
+#include "motion/feasibility.h"
 #include "motion/gait_plan.h"
 #include "motion/spacetime/solve_spacetime.h"
 #include "motion/track_plan.h"
@@ -24,6 +25,16 @@ namespace skinbot::pipeline {
 /// time, the follow weight, the plan's change against the last round, the largest skin load
 /// torque used, and the round's check (distance, slips, roll, saturation, COP margin).
 nlohmann::json alternationJson(const motion::AlternationResult& alt, const design::RobotSpec& robot);
+
+/// summary.json's binding_constraints: kind, name, frames (count, first, last, the list when
+/// short), amount, unit, detail, relax.
+nlohmann::json bindingJson(const motion::FeasibilityVerdict& v);
+
+/// The frame-by-frame pass of the alternation for summary.json: per_frame_optimization_s (the
+/// median over every frame of every pass; null without a pass), per_frame_breakdown_s
+/// (assembly, factorization, condensation solves, QP rounds, the coupled step), frame_qp_rounds_max,
+/// frame_frames (frames done over all passes).
+nlohmann::json frameByFrameSummary(const motion::AlternationResult& alt);
 
 nlohmann::json trackingFigures(const motion::TrackingResult& r, const design::RobotSpec& robot);
 

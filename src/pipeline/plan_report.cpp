@@ -141,6 +141,17 @@ void writePlanReport(const fs::path& out, const json& summary,
   data["torque_rows"] = torqueRows(summary, robot);
   data["verdicts"] = verdicts(summary);
   data["round_rows"] = roundRows(summary);
+  data["converged_text"] = summary.value("converged", false) ? "yes" : "no";
+  json binding_rows = json::array();
+  for (const json& b : summary.value("binding_constraints", json::array())) {
+    json row = b;
+    const int n = b.value("frame_count", 0);
+    row["frames"] = n == 0 ? std::string("all")
+                           : std::to_string(n) + " (" + std::to_string(b.value("first_frame", 0)) +
+                                 "–" + std::to_string(b.value("last_frame", 0)) + ")";
+    binding_rows.push_back(row);
+  }
+  data["binding_rows"] = binding_rows;
   data["youngs_modulus_mpa"] = num(json(summary["youngs_modulus_pa"].get<double>() / 1e6));
   data["torque_limit_nm"] = num(json(robot.motor.torque_limit_nm));
   data["spacetime_s"] = num(summary["spacetime_s"]);

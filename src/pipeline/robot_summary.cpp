@@ -94,7 +94,7 @@ json jointTable(const design::RobotSpec& r) {
                     {"lower_deg", std::stod(lo)},
                     {"upper_deg", std::stod(hi)},
                     {"motor", l.motor ? r.motor.model : std::string("passive")},
-                    {"torque_limit_nm", l.motor ? r.motor.torque_limit_nm : 0.0}});
+                    {"torque_limit_nm", design::jointTorqueLimit(r, l)}});
   }
   return rows;
 }

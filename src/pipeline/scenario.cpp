@@ -72,6 +72,7 @@ Scenario loadScenario(const std::filesystem::path& file) {
     a.root_tol_m = pl.number("converge_root_m", 1e-6, 1.0, a.root_tol_m);
     a.follow_growth = pl.number("follow_growth", 1.0, 10.0, a.follow_growth);
     a.load_smoothing_frames = pl.integer("load_smoothing_frames", 0, 100, a.load_smoothing_frames);
+    a.frame_by_frame = pl.boolean("frame_by_frame", a.frame_by_frame);
     s.torque_limit_fraction =
         pl.number("torque_limit_fraction", 0.0, 1.0, s.torque_limit_fraction);
     s.servo_compensation = pl.boolean("servo_compensation", s.servo_compensation);

@@ -24,7 +24,7 @@ cycles = 1
 step_height_m = 0.02
 timestep_s = 0.01
 [simulation]
-skin_vertices = 1000
+skin_vertices = 1200
 [planner]
 rounds_max = 1
 [output]
@@ -40,7 +40,8 @@ TEST(PlanCommand, PlansChecksAndWritesEverything) {
   std::ofstream(d / "s.toml") << kTrot;
   const auto r = skinbot::test::runSkinbot("plan " + (d / "s.toml").string() + " --out " +
                                            (d / "out").string());
-  ASSERT_EQ(r.code, 0) << r.output;
+  // Exit 0 for a feasible plan, 1 for "no feasible plan" (with everything written).
+  ASSERT_TRUE(r.code == 0 || r.code == 1) << r.output;
   const fs::path out = d / "out";
   for (const char* f :
        {"summary.json", "report.pdf", "plan/plan.csv", "plan/baseline_plan.csv",
@@ -85,6 +86,23 @@ TEST(PlanCommand, PlansChecksAndWritesEverything) {
   EXPECT_EQ(rounds[1]["simulation"]["frames"], 41);
   EXPECT_EQ(rounds[1]["simulation"]["distance_m"], s["simulation"]["distance_m"]);
   EXPECT_FALSE(s["alternation"]["stop_reason"].get<std::string>().empty());
+  // The frame-by-frame pass ran in round 0 (its loads feed round 1) and is timed.
+  ASSERT_TRUE(rounds[0].contains("frame_by_frame"));
+  EXPECT_GT(rounds[0]["frame_by_frame"]["frames_done"].get<int>(), 0);
+  ASSERT_TRUE(s["per_frame_optimization_s"].is_number());
+  EXPECT_GT(s["per_frame_optimization_s"].get<double>(), 0.0);
+  for (const char* k : {"assembly", "factorization", "condensation_solves", "qp_rounds"})
+    EXPECT_TRUE(s["per_frame_breakdown_s"].contains(k)) << k;
+  EXPECT_GE(s["frame_qp_rounds_max"].get<int>(), 1);
+  // Feasibility: the verdict, the exit code and the binding constraints agree.
+  ASSERT_TRUE(s["feasible"].is_boolean());
+  EXPECT_EQ(r.code, s["feasible"].get<bool>() ? 0 : 1);
+  EXPECT_EQ(s["binding_constraints"].empty(), s["feasible"].get<bool>());
+  for (const auto& b : s["binding_constraints"]) {
+    EXPECT_FALSE(b["kind"].get<std::string>().empty());
+    EXPECT_FALSE(b["detail"].get<std::string>().empty());
+    EXPECT_FALSE(b["relax"].get<std::string>().empty());
+  }
 }
 
 TEST(PlanCommand, BadMotionInputExitsTwoNamingTheKeyAndWritesNothing) {
@@ -109,4 +127,56 @@ TEST(PlanCommand, UnknownSkinModelExitsTwoNamingTheKey) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("skin_model"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d / "out"));
+}
+
+// Infeasibility is an answer: the beetle trotting with an impossibly weak front-left knee
+// motor ([[motor_override]], 0.01 N·m) gets feasible: false naming that motor, exit 1, and
+// still writes its summary and report.
+TEST(PlanCommand, AnImpossiblyWeakMotorIsNamedAsTheBindingConstraint) {
+  const fs::path d = skinbot::test::freshCliDir("plan_weak_motor");
+  const fs::path src = fs::path(SKINBOT_SOURCE_DIR) / "robots" / "beetle";
+  {
+    std::ifstream in(src / "robot.toml");
+    std::ofstream out(d / "robot.toml");
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.rfind("mesh = ", 0) == 0) line = "mesh = \"" + (src / "body.obj").string() + "\"";
+      if (line.rfind("shape = ", 0) == 0) line = "shape = \"" + (src / "shape.toml").string() + "\"";
+      out << line << "\n";
+    }
+    out << "[[motor_override]]\njoint = \"front_left_knee\"\ntorque_limit_nm = 0.01\n";
+  }
+  std::ofstream(d / "s.toml") << R"([scenario]
+name = "weak_knee"
+robot = "robot.toml"
+[motion]
+gait = "trot"
+speed_m_s = 0.05
+cycle_s = 0.4
+cycles = 1
+step_height_m = 0.02
+timestep_s = 0.01
+[simulation]
+skin_vertices = 1000
+[planner]
+rounds_max = 0
+[output]
+video = false
+renders = false
+width_px = 160
+height_px = 120
+)";
+  const auto r = skinbot::test::runSkinbot("plan " + (d / "s.toml").string() + " --out " +
+                                           (d / "out").string());
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("front_left_knee"), std::string::npos) << r.output;
+  std::ifstream f(d / "out" / "summary.json");
+  ASSERT_TRUE(f.good());
+  const auto s = nlohmann::json::parse(f);
+  EXPECT_FALSE(s["feasible"].get<bool>());
+  bool named = false;
+  for (const auto& b : s["binding_constraints"])
+    named |= b["kind"] == "motor" && b["name"] == "front_left_knee";
+  EXPECT_TRUE(named) << s["binding_constraints"].dump(1);
+  EXPECT_TRUE(fs::exists(d / "out" / "report.pdf"));
 }

@@ -1,5 +1,6 @@
 #include "motion/alternation/alternation.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -58,6 +59,19 @@ std::vector<VecX> followTargets(const physics::multibody::Model& model, const Ga
   return t;
 }
 
+/// A configuration q (nq: root position, quaternion w x y z, joints) as the space-time frame
+/// variables [p, r, theta] about the reference orientation R_ref (R = R_ref exp([r]x)).
+VecX frameVariables(const VecX& q, const Mat3& R_ref) {
+  const int n = static_cast<int>(q.size()) - 7;
+  VecX x(6 + n);
+  x.head<3>() = q.head<3>();
+  const Eigen::Quaterniond Q(q(3), q(4), q(5), q(6));
+  const Eigen::AngleAxisd aa(R_ref.transpose() * Q.normalized().toRotationMatrix());
+  x.segment<3>(3) = aa.angle() * aa.axis();
+  x.tail(n) = q.tail(n);
+  return x;
+}
+
 }  // namespace
 
 AlternationResult alternate(const GaitPlan& plan, const std::vector<SpacetimeFoot>& feet,
@@ -77,7 +91,10 @@ AlternationResult alternate(const GaitPlan& plan, const std::vector<SpacetimeFoo
   const int rounds = options.skin_model == "full" ? options.max_rounds : 0;
 
   AlternationResult out;
-  std::vector<std::vector<LinkLoad>> loads;  // per frame of the last check
+  std::vector<std::vector<LinkLoad>> loads;  // per frame of the last skin pass
+  std::vector<VecX> pass_q;                  // per frame of the last frame pass (or empty)
+  const bool frame_pass = options.skin_model == "full" && options.frame_by_frame &&
+                          !in.sole_groups.empty() && rounds > 0;
   SpacetimeSolveOptions so = spacetime;
   for (int r = 0; r <= rounds; ++r) {
     const double t0 = nowSeconds();
@@ -91,6 +108,8 @@ AlternationResult alternate(const GaitPlan& plan, const std::vector<SpacetimeFoo
       so.problem.weights.follow = spacetime.problem.weights.follow * std::pow(options.follow_growth, r - 1);
       round.follow_weight = so.problem.weights.follow;
       si.follow = followTargets(planning, plan, feet, so.problem, prev);
+      for (size_t i = 0; i < pass_q.size() && i < si.follow.size(); ++i)
+        if (pass_q[i].size() == planning.nq()) si.follow[i] = frameVariables(pass_q[i], prev.R_ref[i]);
       const auto smooth = smoothLoads(loads, options.load_smoothing_frames);
       si.external.resize(static_cast<size_t>(plan.frames));
       for (int i = 0; i < plan.frames; ++i) {
@@ -110,9 +129,29 @@ AlternationResult alternate(const GaitPlan& plan, const std::vector<SpacetimeFoo
       round.max_joint_change_rad = dj;
       round.max_root_change_m = dr;
     }
-    // The check, which is also the next round's skin pass.
-    if (in.before_check) in.before_check(r);
+    // The frame-by-frame pass (the skin's full dynamics along the plan), then the check.
     loads.assign(static_cast<size_t>(plan.frames), {});
+    std::vector<std::vector<LinkLoad>> pass_loads(static_cast<size_t>(plan.frames));
+    pass_q.clear();
+    if (frame_pass && r < rounds) {
+      FrameByFrameOptions fo = in.frame_options;
+      fo.on_step = [&](int i, physics::coupling::CoupledData& data) {
+        pass_loads[static_cast<size_t>(i)] = skinLinkLoads(model, data, in.vertex_link, lumped);
+      };
+      round.frames = runFrameByFrame(model, in.q0, in.vertex_link, in.sole_groups, plan,
+                                     round.plan.q, fo);
+      round.has_frames = true;
+      pass_q.assign(static_cast<size_t>(plan.frames), VecX());
+      pass_q[0] = in.q0;
+      for (const FrameRecord& f : round.frames.frames)
+        pass_q[static_cast<size_t>(f.frame + 1)] = f.q;
+      log::info("alternation round " + std::to_string(r) + ": frame-by-frame " +
+                std::to_string(round.frames.frames.size()) + " of " +
+                std::to_string(plan.frames - 1) + " frames, median " +
+                std::to_string(round.frames.median_frame_s) + " s per frame" +
+                (round.frames.failure.empty() ? "" : " (" + round.frames.failure + ")"));
+    }
+    if (in.before_check) in.before_check(r);
     const TrackingObserver observe = [&](int i, physics::coupling::CoupledData& data,
                                          const physics::coupling::StepMeasures& m) {
       loads[static_cast<size_t>(i)] = skinLinkLoads(model, data, in.vertex_link, lumped);
@@ -120,6 +159,9 @@ AlternationResult alternate(const GaitPlan& plan, const std::vector<SpacetimeFoo
     };
     round.check = trackPlan(model, in.q0, in.vertex_link, plan, in.servo_targets(round.plan),
                             rootPath(round.plan), tracking, observe);
+    // The frame pass's loads where it got to (frame 0 is the rest state: the check's).
+    for (size_t i = 1; i < loads.size(); ++i)
+      if (!pass_loads[i].empty()) loads[i] = pass_loads[i];
     round.seconds = nowSeconds() - t0;
     const bool solved = round.plan.success;
     const bool checked = round.check.failure.empty();
@@ -127,6 +169,29 @@ AlternationResult alternate(const GaitPlan& plan, const std::vector<SpacetimeFoo
                         round.max_root_change_m <= options.root_tol_m;
     out.rounds.push_back(std::move(round));
     if (in.after_round) in.after_round(out.rounds.back());
+    if (!solved && so.problem.torque_limit_fraction > 0) {
+      // Which motor? The same problem without the torque constraints.
+      SpacetimeSolveOptions relaxed = so;
+      relaxed.problem.torque_limit_fraction = 0;
+      const SpacetimeResult* last = r > 0 ? &out.rounds[static_cast<size_t>(r) - 1].plan : nullptr;
+      const SpacetimeResult free = solveSpacetime(planning, plan, feet, in.q0, relaxed, si, last);
+      out.diagnosed = true;
+      for (int j = 0; j < nj; ++j) {
+        const double U = model.skeleton.links[j + 1].torque_limit_nm;
+        if (U <= 0) continue;
+        MotorDemand d;
+        d.joint = j;
+        d.limit_nm = so.problem.torque_limit_fraction * U;
+        for (size_t i = 0; i < free.joint_torques.size(); ++i) {
+          const double t = std::abs(free.joint_torques[i](j));
+          d.need_nm = std::max(d.need_nm, t);
+          if (t > d.limit_nm * (1 + 1e-6)) d.frames.push_back(static_cast<int>(i));
+        }
+        if (!d.frames.empty()) out.motor_demand.push_back(std::move(d));
+      }
+      log::info("alternation: diagnostic solve without torque constraints: " + free.status + ", " +
+                std::to_string(out.motor_demand.size()) + " motors over their limit");
+    }
     if (!solved) {
       out.stop_reason = "round " + std::to_string(r) + ": the space-time solve ended with " +
                         out.rounds.back().plan.status;

@@ -280,6 +280,7 @@ FrameByFrameResult runFrameByFrame(const cp::CoupledModel& model, const VecX& q0
     physics::multibody::difference(sk, q_before, data.q, dq_prev);
     tau_prev = qr.tau;
     res.frames.push_back(std::move(rec));
+    if (opt.on_step) opt.on_step(i + 1, data);
   }
   if (!std::isfinite(res.cop_margin_min_m)) res.cop_margin_min_m = 0;
   res.median_frame_s = median(t_frame);

@@ -5,6 +5,7 @@
 /// frame, then advance the full coupled simulation one torque-driven step with the QP's torques
 /// (every joint kTorque, full ground contact), so the next frame starts from the physically
 /// stepped state. Records per frame what the QP predicted next to what the step did.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "motion/frame/frame_qpcc.h"
 #include "motion/gait_plan.h"
 #include "physics/coupling/condense_frame.h"
+#include "physics/coupling/coupled_data.h"
 #include "physics/coupling/coupled_model.h"
 
 namespace skinbot::motion {
@@ -24,6 +26,9 @@ struct FrameByFrameOptions {
   /// in the air is left free (its force 0) until it gets there.
   double touch_tolerance_m = 0.002;
   VecX tau_initial;  ///< nj torques before frame 0 (N·m) for the torque smoothness; empty = 0
+  /// Called after every step with the index of the frame reached (i + 1) and the stepped
+  /// state (e.g. to read the skin's loads for the alternation); optional.
+  std::function<void(int, physics::coupling::CoupledData&)> on_step;
 };
 
 /// One frame i -> i + 1.
