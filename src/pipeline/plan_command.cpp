@@ -322,7 +322,9 @@ int planCommand(const PlanArgs& args) {
   }
   if (sc.output.report) {
     ScopedStage st(times, "report");
-    writePlanReport(out, summary, planPlots(plan, baseline, sim, bsim, gait, designed), rec,
+    auto plots = planPlots(plan, baseline, sim, bsim, gait, designed);
+    plots.merge(framePassPlots(alt, gait, designed));
+    writePlanReport(out, summary, plots, rec,
                     sr.design.shell.outer_faces, designed, sc);
   }
   json timings = stageTimesJson(times);

@@ -434,3 +434,65 @@ std::map<std::string, report::LinePlot> planPlots(const motion::SpacetimeResult&
 }
 
 }  // namespace skinbot::pipeline
+
+namespace skinbot::pipeline {
+
+std::map<std::string, report::LinePlot> framePassPlots(const motion::AlternationResult& alt,
+                                                       const motion::GaitPlan& gait,
+                                                       const design::RobotSpec& robot) {
+  std::map<std::string, report::LinePlot> plots;
+  const motion::AlternationRound* pass = nullptr;
+  for (const auto& r : alt.rounds)
+    if (r.has_frames && !r.frames.frames.empty()) pass = &r;
+  if (pass == nullptr || gait.feet.empty()) return plots;
+  const auto& frames = pass->frames.frames;
+  // Frames at the first foot's lift-off, mid-swing and touch-down (QP frame i goes to i + 1).
+  const std::vector<char>& st = gait.feet.front().stance;
+  int lift = -1, touch = -1;
+  for (size_t i = 1; i < st.size(); ++i) {
+    if (lift < 0 && st[i - 1] && !st[i]) lift = static_cast<int>(i) - 1;
+    if (lift >= 0 && touch < 0 && !st[i - 1] && st[i]) touch = static_cast<int>(i) - 1;
+  }
+  std::vector<std::pair<std::string, int>> picks;
+  if (lift >= 0) picks.push_back({"lift-off", lift});
+  if (lift >= 0 && touch > lift) picks.push_back({"mid-swing", (lift + touch) / 2});
+  if (touch >= 0) picks.push_back({"touch-down", touch});
+  report::LinePlot pq;
+  pq.title = "QPCC rounds (round " + std::to_string(pass->round) + "): objective per labelling round";
+  pq.x_label = "labelling round";
+  pq.y_label = "objective / final objective";
+  for (const auto& [name, i] : picks) {
+    if (i < 0 || i >= static_cast<int>(frames.size())) continue;
+    const auto& log = frames[static_cast<size_t>(i)].round_log;
+    if (log.empty()) continue;
+    const double last = std::abs(log.back().objective) > 0 ? std::abs(log.back().objective) : 1.0;
+    std::vector<double> x, y;
+    for (size_t k = 0; k < log.size(); ++k) {
+      x.push_back(static_cast<double>(k));
+      y.push_back(log[k].objective / last);
+    }
+    char label[96];
+    std::snprintf(label, sizeof label, "%s (frame %d, %zu rounds)", name.c_str(), i, log.size());
+    pq.series.push_back(series(label, x, y));
+  }
+  if (!pq.series.empty()) plots["qpcc_rounds"] = pq;
+  report::LinePlot pt;
+  pt.title = "Motor torques of the frame-by-frame QPCC (round " + std::to_string(pass->round) + ")";
+  pt.x_label = "time (s)";
+  pt.y_label = "torque (N·m)";
+  pt.legend = false;
+  const std::vector<std::string> names = jointNames(robot);
+  for (size_t j = 0; j < names.size(); ++j) {
+    std::vector<double> x, y;
+    for (const auto& f : frames) {
+      x.push_back(f.t_s);
+      y.push_back(f.tau_nm[static_cast<int>(j)]);
+    }
+    pt.series.push_back(series(names[j], x, y));
+  }
+  torqueLimits(pt, robot.motor.torque_limit_nm);
+  if (!pt.series.empty()) plots["torques_frame"] = pt;
+  return plots;
+}
+
+}  // namespace skinbot::pipeline

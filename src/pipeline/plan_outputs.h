@@ -36,6 +36,13 @@ nlohmann::json bindingJson(const motion::FeasibilityVerdict& v);
 /// frame_frames (frames done over all passes).
 nlohmann::json frameByFrameSummary(const motion::AlternationResult& alt);
 
+/// The frame-by-frame pass's figures (the last round that ran it): QPCC objective per labelling
+/// round at the first foot's lift-off, mid-swing and touch-down frames, and the QP's motor
+/// torques with the limit lines. Empty without a pass.
+std::map<std::string, report::LinePlot> framePassPlots(const motion::AlternationResult& alt,
+                                                       const motion::GaitPlan& gait,
+                                                       const design::RobotSpec& robot);
+
 nlohmann::json trackingFigures(const motion::TrackingResult& r, const design::RobotSpec& robot);
 
 /// The same figures of the plan itself (space-time or baseline result): its root path, its

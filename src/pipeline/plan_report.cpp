@@ -141,6 +141,8 @@ void writePlanReport(const fs::path& out, const json& summary,
   data["torque_rows"] = torqueRows(summary, robot);
   data["verdicts"] = verdicts(summary);
   data["round_rows"] = roundRows(summary);
+  if (summary.value("per_frame_optimization_s", json()).is_number())
+    data["per_frame_optimization_s"] = num(summary["per_frame_optimization_s"]);
   data["converged_text"] = summary.value("converged", false) ? "yes" : "no";
   json binding_rows = json::array();
   for (const json& b : summary.value("binding_constraints", json::array())) {
