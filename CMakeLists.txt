@@ -24,6 +24,11 @@ if(SKINBOT_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# Compile-time measures for the CI budget (cmake/SkinbotCompileTime.cmake): tests at -O1 with one
+# shared precompiled header, run-time-insensitive library code at -O1. After every target.
+include(SkinbotCompileTime)
+skinbot_apply_compile_time_measures()
+
 # ---- package config so another project can find_package(skinbot) ----
 include(CMakePackageConfigHelpers)
 install(TARGETS skinbot_lib ${SKINBOT_LAYER_LIBRARIES} skinbot EXPORT skinbotTargets

@@ -1,0 +1,96 @@
+# Compile-time measures: a clean build and the tests inside the CI budget (15 minutes on the
+# 2-core CI machine, issue 9). They change compile flags only, never what is built or tested,
+# and lower optimisation only where the run time does not matter:
+#
+#  1. Test executables (test_*) compile at -O1 and share one precompiled header (GoogleTest,
+#     Eigen, nlohmann-json, the standard library). Their own code is assertions and fixtures;
+#     the code under test is in the libraries, still at -O3. Measured on this machine for
+#     tests/design/fabrication_mold_test.cpp: 10.9 s at -O3, 6.9 s at -O1 with the header.
+#  2. Library code whose run time does not matter (SKINBOT_LOW_OPT_DIRS: the command line, the
+#     command drivers and their reports, scene builders, file readers and writers, PDF layout,
+#     plots) compiles at -O1: about 20% less compile time for these translation units
+#     (pipeline/design_report.cpp: 11.5 s -> 9.2 s). The numerical layers (mesh, physics,
+#     design, motion) and the per-pixel report code (render, imgdiff, video, image) keep -O3.
+#
+# Both apply to optimised builds (Release, RelWithDebInfo) only; a Debug build keeps -O0.
+# SKINBOT_FAST_BUILD=OFF builds everything with the build type's flags.
+#
+# Call skinbot_apply_compile_time_measures() once, after every target is defined (end of the
+# top-level CMakeLists.txt): it finds the targets by folder, so it follows the library split
+# (one target or one per layer) without naming them.
+
+option(SKINBOT_FAST_BUILD
+       "Compile tests and run-time-insensitive code at -O1, tests with a precompiled header" ON)
+
+set(SKINBOT_LOW_OPT_DIRS cli pipeline scenes io report/pdf report/plot report/format_quantity
+    CACHE STRING "Folders under src/ (or single files without .cpp) compiled at -O1 by SKINBOT_FAST_BUILD")
+
+# Headers nearly every test includes (parsed once into the precompiled header).
+set(SKINBOT_TEST_PCH_HEADERS
+    <gtest/gtest.h> <Eigen/Core> <Eigen/Dense> <Eigen/Geometry> <Eigen/Sparse>
+    <nlohmann/json.hpp> <algorithm> <array> <chrono> <cmath> <cstdio> <filesystem> <fstream>
+    <functional> <map> <memory> <numbers> <optional> <random> <set> <sstream> <string>
+    <unordered_map> <vector>)
+
+# Every buildsystem target defined in `dir` and the folders below it.
+function(_skinbot_targets_below dir out)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(sub IN LISTS subdirs)
+    _skinbot_targets_below(${sub} below)
+    list(APPEND targets ${below})
+  endforeach()
+  set(${out} ${targets} PARENT_SCOPE)
+endfunction()
+
+function(skinbot_apply_compile_time_measures)
+  if(NOT SKINBOT_FAST_BUILD OR NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    return()
+  endif()
+  set(low_opt $<$<CONFIG:Release,RelWithDebInfo>:-O1>)
+
+  # 2. Run-time-insensitive library sources.
+  set(dir_regex)
+  foreach(d IN LISTS SKINBOT_LOW_OPT_DIRS)
+    list(APPEND dir_regex "${d}/" "${d}\\.cpp$")
+  endforeach()
+  list(JOIN dir_regex "|" dir_regex)
+  _skinbot_targets_below(${PROJECT_SOURCE_DIR}/src src_targets)
+  foreach(t IN LISTS src_targets)
+    get_target_property(type ${t} TYPE)
+    if(type STREQUAL "INTERFACE_LIBRARY")
+      continue()
+    endif()
+    get_target_property(t_dir ${t} SOURCE_DIR)
+    get_target_property(sources ${t} SOURCES)
+    foreach(s IN LISTS sources)
+      get_filename_component(abs ${s} ABSOLUTE BASE_DIR ${t_dir})
+      file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR}/src ${abs})
+      if(rel MATCHES "^(${dir_regex})")
+        set_property(SOURCE ${abs} TARGET_DIRECTORY ${t} APPEND PROPERTY COMPILE_OPTIONS ${low_opt})
+      endif()
+    endforeach()
+  endforeach()
+
+  # 1. Test executables: -O1 and one shared precompiled header (built with the first one).
+  if(NOT TARGET GTest::gtest OR NOT EXISTS ${PROJECT_SOURCE_DIR}/tests)
+    return()
+  endif()
+  _skinbot_targets_below(${PROJECT_SOURCE_DIR}/tests test_targets)
+  list(FILTER test_targets INCLUDE REGEX "^test_")
+  list(SORT test_targets)
+  set(pch_owner)
+  foreach(t IN LISTS test_targets)
+    get_target_property(type ${t} TYPE)
+    if(NOT type STREQUAL "EXECUTABLE")
+      continue()
+    endif()
+    target_compile_options(${t} PRIVATE ${low_opt})
+    if(NOT pch_owner)
+      set(pch_owner ${t})
+      target_precompile_headers(${t} PRIVATE ${SKINBOT_TEST_PCH_HEADERS})
+    else()
+      target_precompile_headers(${t} REUSE_FROM ${pch_owner})
+    endif()
+  endforeach()
+endfunction()
