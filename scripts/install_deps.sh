@@ -21,11 +21,14 @@ PACKAGES=(
   gcc-avr avr-libc binutils-avr arduino-core-avr
 )
 
+# One dpkg-query for the whole list (one call per package took 3.5 s when all are present).
+declare -A installed=()
+while read -r name status; do
+  [ "$status" = "install ok installed" ] && installed[${name%%:*}]=1
+done < <(dpkg-query -W -f='${Package} ${Status}\n' "${PACKAGES[@]}" 2>/dev/null || true)
 missing=()
 for p in "${PACKAGES[@]}"; do
-  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
-    missing+=("$p")
-  fi
+  [ -n "${installed[$p]:-}" ] || missing+=("$p")
 done
 
 if [ ${#missing[@]} -eq 0 ]; then
