@@ -1,4 +1,5 @@
-// CGAL corefinement behind mesh/mesh_boolean.h. Keep CGAL includes in this file only.
+// CGAL corefinement behind mesh/mesh_boolean.h: skinbot's one exact-boolean translation unit
+// (printed parts, bracing units, trimmed parts and skin molds). Keep CGAL includes here.
 #include "mesh/mesh_boolean.h"
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
@@ -73,6 +74,20 @@ TriMesh toDouble(ExactMesh& sm) {
   return m;
 }
 
+/// The exact result rounded to doubles. Rounding leaves needles and caps where exact points
+/// were ~1e-18 m apart: they are removed (removeSlivers at 1e-9 of the bounding box
+/// diagonal) unless that would open the mesh or make it non-manifold (then the rounded
+/// mesh is returned as it is).
+TriMesh roundToDoubles(ExactMesh& sm) {
+  TriMesh m = toDouble(sm);
+  if (m.numVertices() == 0) return m;
+  const double diag = (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm();
+  TriMesh cleaned = removeSlivers(m, 1e-9 * diag);
+  const MeshReport rep = checkMesh(cleaned, 0.0);
+  if (rep.closed() && rep.manifold() && rep.oriented() && cleaned.numFaces() > 0) return cleaned;
+  return m;
+}
+
 /// Collapses the lazy-exact construction history of every point (keeps chains fast).
 void settle(ExactMesh& sm) {
   for (const auto v : sm.vertices()) (void)CGAL::exact(sm.point(v));
@@ -113,11 +128,7 @@ TriMesh applyBooleans(const TriMesh& base, const std::vector<BooleanStep>& steps
     }
     applyStep(cur, toExact(s.tool, name), s.op, "step '" + name + "' on '" + base_name + "'");
   }
-  // Rounding leaves needles and caps where exact points were ~1e-18 m apart.
-  TriMesh m = toDouble(cur);
-  if (m.numVertices() == 0) return m;
-  const double diag = (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm();
-  return removeSlivers(m, 1e-9 * diag);
+  return roundToDoubles(cur);
 }
 
 TriMesh meshUnion(const TriMesh& a, const TriMesh& b) {

@@ -1,6 +1,7 @@
 #pragma once
 /// Booleans of closed triangle meshes (CGAL Polygon Mesh Processing corefinement with exact
-/// constructions; the only CGAL translation unit of the parts pipeline).
+/// constructions): skinbot's one boolean module, used by the printed parts, the bracing
+/// units, the part trimming and the skin molds.
 ///
 /// Every operand must be closed, manifold, outward oriented (positive signed volume) and free
 /// of self-intersections; these are checked and violations throw Error(kBadInput) naming the
@@ -8,7 +9,9 @@
 /// applyBooleans stays exact between its steps. Results may be empty (no faces) when the
 /// operands do not overlap (intersection) or the tool swallows the base (difference).
 /// Rounding slivers (needles and caps thinner than 1e-9 of the result's bounding box
-/// diagonal) are removed (mesh/remove_slivers.h).
+/// diagonal) are removed (mesh/remove_slivers.h) when that keeps the result closed,
+/// manifold and oriented. A result that will be written as STL may still need
+/// cleanRoundedBoolean (float precision).
 #include <string>
 #include <vector>
 

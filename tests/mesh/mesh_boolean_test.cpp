@@ -119,6 +119,59 @@ TEST(MeshBoolean, ChainStaysExactAndClipHalvesASymmetricSolid) {
   EXPECT_LE(lower.V.col(2).maxCoeff(), 1e-15);
 }
 
+TEST(MeshBoolean, CoplanarBoxesGiveExactVolumes) {
+  // Boxes [0, 2]^3 and [1, 3]^3 (m) share face planes: the exact kernel keeps every volume
+  // exact; a chain whose last tool only touches the first result along faces stays closed.
+  mesh::Frame fa, fb, fc;
+  fa.p_WF = Vec3(1, 1, 1), fb.p_WF = Vec3(2, 2, 2), fc.p_WF = Vec3(2.75, 2.75, 2.75);
+  const TriMesh a = mesh::makeBox(Vec3(2, 2, 2), fa), b = mesh::makeBox(Vec3(2, 2, 2), fb);
+  EXPECT_NEAR(mesh::checkMesh(mesh::meshUnion(a, b)).signed_volume_m3, 15.0, 1e-12);
+  EXPECT_NEAR(mesh::checkMesh(mesh::meshDifference(a, b)).signed_volume_m3, 7.0, 1e-12);
+  EXPECT_NEAR(mesh::checkMesh(mesh::meshIntersection(a, b)).signed_volume_m3, 1.0, 1e-12);
+  // (a \ b) meets [1.5, 4]^3 only in [1.5, 2]^3 \ b, which is empty: the volumes add.
+  const TriMesh c = mesh::applyBooleans(
+      a, {{mesh::BooleanOp::kDifference, b, "b"},
+          {mesh::BooleanOp::kUnion, mesh::makeBox(Vec3(2.5, 2.5, 2.5), fc), "c"}});
+  expectWatertight(c, "chain of coplanar boxes");
+  EXPECT_NEAR(mesh::checkMesh(c).signed_volume_m3, 7.0 + 2.5 * 2.5 * 2.5, 1e-12);
+}
+
+TEST(MeshBoolean, MoldLikeHalvesPartitionTheCavity) {
+  // What the skin molds do: a block minus a tilted solid and a channel, cut at a plane into
+  // two halves, keys added to one half and subtracted from the other. Rounded once per
+  // chain, every part stays watertight, and the keys move volume from B to A only. Solid and
+  // channel are point-symmetric about c on the plane, so the plane halves the cavity.
+  const Vec3 c(0.001, -0.002, 0.0);
+  const mesh::Frame tilt = rotated(c, 0.5, Vec3(1, 1, 0));
+  const TriMesh block = mesh::makeBox(Vec3(0.08, 0.06, 0.05));
+  const TriMesh solid = mesh::makeSphere(0.018, 24, 12, tilt);
+  const mesh::Frame up = mesh::frameWithZAxis(c, Vec3(0.1, 0, 1));
+  const TriMesh channel = mesh::makeCylinder(0.002, 0.1, 12, up);
+  const TriMesh cavity = mesh::applyBooleans(block,
+                                             {{mesh::BooleanOp::kDifference, solid, "solid"},
+                                              {mesh::BooleanOp::kDifference, channel, "channel"}},
+                                             "block");
+  expectWatertight(cavity, "cavity");
+  const TriMesh keys = mesh::concatenateMeshes(
+      mesh::makeSphere(0.004, 12, 6, rotated(Vec3(-0.03, -0.02, 0.0), 0.2, Vec3::UnitZ())),
+      mesh::makeSphere(0.004, 12, 6, rotated(Vec3(0.03, 0.02, 0.0), 0.3, Vec3::UnitZ())));
+  mesh::Frame below, above;
+  below.p_WF = Vec3(0, 0, -0.05), above.p_WF = Vec3(0, 0, 0.05);
+  const TriMesh half = mesh::makeBox(Vec3(0.1, 0.1, 0.1), below);
+  const TriMesh other = mesh::makeBox(Vec3(0.1, 0.1, 0.1), above);
+  const TriMesh a = mesh::applyBooleans(cavity, {{mesh::BooleanOp::kIntersection, half, "A"},
+                                                 {mesh::BooleanOp::kUnion, keys, "keys"}});
+  const TriMesh b = mesh::applyBooleans(cavity, {{mesh::BooleanOp::kIntersection, other, "B"},
+                                                 {mesh::BooleanOp::kDifference, keys, "keys"}});
+  expectWatertight(a, "half A");
+  expectWatertight(b, "half B");
+  const double va = mesh::checkMesh(a).signed_volume_m3, vb = mesh::checkMesh(b).signed_volume_m3;
+  const double v_cavity = mesh::checkMesh(cavity).signed_volume_m3;
+  EXPECT_NEAR(va + vb, v_cavity, 1e-12);
+  // Each key's upper half (half its volume) moved from B to A.
+  EXPECT_NEAR(va - vb, mesh::checkMesh(keys).signed_volume_m3, 1e-11);
+}
+
 TEST(MeshBoolean, RejectsOpenOrInwardOperands) {
   TriMesh open = mesh::makeBox(Vec3(0.01, 0.01, 0.01));
   open.F.conservativeResize(open.F.rows() - 1, 3);

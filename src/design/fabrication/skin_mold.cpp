@@ -12,10 +12,11 @@
 #include <vector>
 
 #include "core/error.h"
-#include "design/fabrication/mold_booleans.h"
+#include "mesh/mesh_boolean.h"
 #include "mesh/mesh_check.h"
 #include "mesh/mesh_repair.h"
 #include "mesh/remove_slivers.h"
+#include "mesh/signed_volume.h"
 
 namespace skinbot::design::fabrication {
 namespace {
@@ -104,21 +105,12 @@ void addSphere(MeshBuilder& b, const Vec3& c, double r, int nlat = 9, int nlon =
   }
 }
 
-double signedVolume(const TriMesh& m) {
-  double v = 0;
-  for (int f = 0; f < m.numFaces(); ++f) {
-    const Vec3 a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
-    v += a.dot(b.cross(c)) / 6.0;
-  }
-  return v;
-}
-
 Vec3 volumeCentroid(const TriMesh& m) {
   Vec3 s = Vec3::Zero();
   double vol = 0;
   for (int f = 0; f < m.numFaces(); ++f) {
     const Vec3 a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
-    const double v = a.dot(b.cross(c)) / 6.0;
+    const double v = mesh::tetSignedVolume(Vec3::Zero(), a, b, c);
     vol += v;
     s += v * (a + b + c) / 4.0;
   }
@@ -520,21 +512,23 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
       }
 
   // ---- cutters; the parting offset clear of every vertex, keys and halves below ----
-  std::vector<BooleanStep> cavity_steps;
-  cavity_steps.push_back({BooleanOp::kDifference, mold.outer_solid});
+  std::vector<mesh::BooleanStep> cavity_steps;
+  cavity_steps.push_back({mesh::BooleanOp::kDifference, mold.outer_solid, "outer solid"});
   auto cylinder = [&](const MoldCylinder& m) {
     MeshBuilder b;
     addCylinder(b, m.p_start_W, m.p_end_W, m.radius_m, opt.cylinder_segments);
     return b.build();
   };
   const TriMesh handle_mesh = cylinder(mold.handle);
-  cavity_steps.push_back({BooleanOp::kDifference, handle_mesh});
-  cavity_steps.push_back({BooleanOp::kDifference, cylinder(mold.sprue)});
+  cavity_steps.push_back({mesh::BooleanOp::kDifference, handle_mesh, "handle"});
+  cavity_steps.push_back({mesh::BooleanOp::kDifference, cylinder(mold.sprue), "sprue"});
   for (const MoldCylinder& v : mold.vents)
-    cavity_steps.push_back({BooleanOp::kDifference, cylinder(v)});
+    cavity_steps.push_back({mesh::BooleanOp::kDifference, cylinder(v), "vent"});
   std::vector<const TriMesh*> parting_meshes = {&O};
-  for (const BooleanStep& st : cavity_steps) parting_meshes.push_back(&st.operand);
-  const TriMesh cavity = meshBooleanChain(boxMesh(lo, hi), cavity_steps, "mold cavity block");
+  for (const mesh::BooleanStep& st : cavity_steps) parting_meshes.push_back(&st.tool);
+  const std::string what = "mold of piece '" + piece.name + "'";
+  const TriMesh cavity =
+      mesh::applyBooleans(boxMesh(lo, hi), cavity_steps, "cavity block of the " + what);
   // Rounding the exact halves can leave zero-area slivers that no cleanup removes; a parting
   // plane a little to the side avoids the coincidence that made them.
   for (int attempt = 0; attempt < 3; ++attempt) {
@@ -561,14 +555,18 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
     Vec3 a_hi = hi + pad, b_lo = lo - pad;
     a_hi[ax] = mold.parting_offset_m;
     b_lo[ax] = mold.parting_offset_m;
-    mold.half_a = meshBooleanChain(
-        cavity, {{BooleanOp::kIntersection, boxMesh(lo - pad, a_hi)}, {BooleanOp::kUnion, key_mesh}},
-        "mold half A");
-    mold.half_b = meshBooleanChain(
+    mold.half_a = mesh::applyBooleans(
         cavity,
-        {{BooleanOp::kIntersection, boxMesh(b_lo, hi + pad)}, {BooleanOp::kDifference, key_mesh}},
-        "mold half B");
-    mold.core = meshBoolean(core_solid, handle_mesh, BooleanOp::kUnion, "mold core");
+        {{mesh::BooleanOp::kIntersection, boxMesh(lo - pad, a_hi), "half space A"},
+         {mesh::BooleanOp::kUnion, key_mesh, "keys"}},
+        "half A of the " + what);
+    mold.half_b = mesh::applyBooleans(
+        cavity,
+        {{mesh::BooleanOp::kIntersection, boxMesh(b_lo, hi + pad), "half space B"},
+         {mesh::BooleanOp::kDifference, key_mesh, "key sockets"}},
+        "half B of the " + what);
+    mold.core = mesh::applyBooleans(core_solid, {{mesh::BooleanOp::kUnion, handle_mesh, "handle"}},
+                                    "core of the " + what);
     // Rounding the exact results can leave needle faces of zero area (seen on the monster's and
     // lizard's torso halves): clean them as the STL will hold them.
     for (TriMesh* m : {&mold.half_a, &mold.half_b, &mold.core}) mesh::cleanRoundedBoolean(*m);
@@ -579,7 +577,6 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
     if (clean) break;
   }
   mold.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  (void)signedVolume;
   return mold;
 }
 

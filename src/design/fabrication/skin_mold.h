@@ -79,7 +79,7 @@ struct SkinMold {
 /// thickness under the outer skin. The handle leaves the core through the largest seam
 /// cap (inner seam loop) along the cap's normal. All parts are closed, outward meshes (m, world).
 /// Throws Error(kBadInput) for bad options, Error(kNumerical) when a cap cannot be fanned
-/// or no sprue position is found, and what meshBoolean throws.
+/// or no sprue position is found, and what mesh::applyBooleans throws.
 SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& options = {});
 
 }  // namespace skinbot::design::fabrication

@@ -7,12 +7,12 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
-#include "design/fabrication/mold_booleans.h"
 #include "design/fabrication/skin_fabrication_writer.h"
 #include "design/fabrication/skin_mold.h"
 #include "fabrication_fixture.h"
 #include "io/atomic_file.h"
 #include "io/mesh_io.h"
+#include "mesh/mesh_boolean.h"
 #include "mesh/mesh_check.h"
 
 using namespace skinbot;
@@ -70,7 +70,7 @@ void checkMold(const fab::SkinPiece& piece, const fab::SkinMold& m, const fab::S
   // the handle, which lies outside the outer solid except its first half thickness.
   const TriMesh block = box(m.block_min_W, m.block_max_W);
   const double v_block = volume(block), v_piece = volume(piece.surface);
-  const double v_core_in = volume(fab::meshBoolean(m.core, block, fab::BooleanOp::kIntersection));
+  const double v_core_in = volume(mesh::meshIntersection(m.core, block));
   const double v_a = volume(m.half_a), v_b = volume(m.half_b);
   // No overlaps between halves, core and piece.
   EXPECT_EQ(overlapSamples(m.half_a, m.half_b), 0);
@@ -124,20 +124,6 @@ void checkMold(const fab::SkinPiece& piece, const fab::SkinMold& m, const fab::S
 }
 
 }  // namespace
-
-TEST(FabricationMold, BooleansOfBoxesAreExact) {
-  const TriMesh a = box(Vec3(0, 0, 0), Vec3(2, 2, 2)), b = box(Vec3(1, 1, 1), Vec3(3, 3, 3));
-  EXPECT_NEAR(volume(fab::meshBoolean(a, b, fab::BooleanOp::kUnion)), 15.0, 1e-12);
-  EXPECT_NEAR(volume(fab::meshBoolean(a, b, fab::BooleanOp::kDifference)), 7.0, 1e-12);
-  EXPECT_NEAR(volume(fab::meshBoolean(a, b, fab::BooleanOp::kIntersection)), 1.0, 1e-12);
-  const TriMesh c =
-      fab::meshBooleanChain(a, {{fab::BooleanOp::kDifference, b},
-                                {fab::BooleanOp::kUnion, box(Vec3(1.5, 1.5, 1.5), Vec3(4, 4, 4))}});
-  EXPECT_TRUE(mesh::checkMesh(c).watertight());
-  TriMesh open = a;
-  open.F.conservativeResize(11, 3);
-  EXPECT_THROW(fab::meshBoolean(open, b, fab::BooleanOp::kUnion), Error);
-}
 
 TEST(FabricationMold, BeetleMoldsAreClosedAndFillTheirBlocks) {
   const fabrication_test::BeetleSkin& b = fabrication_test::beetleSkin();
