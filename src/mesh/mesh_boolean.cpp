@@ -24,7 +24,7 @@ using ExactMesh = CGAL::Surface_mesh<Kernel::Point_3>;
 namespace PMP = CGAL::Polygon_mesh_processing;
 
 /// Checks the preconditions of corefinement on a double mesh and converts it.
-ExactMesh toExact(const TriMesh& m, const std::string& name) {
+ExactMesh toExact(const TriMesh& m, const std::string& name, const BooleanOptions& options) {
   const MeshReport rep = checkMesh(m, 0.0);
   if (!rep.closed() || !rep.manifold() || !rep.oriented() || !(rep.signed_volume_m3 > 0)) {
     std::string msg = "mesh boolean: operand '" + name +
@@ -45,7 +45,7 @@ ExactMesh toExact(const TriMesh& m, const std::string& name) {
       throwBadInput("mesh boolean: operand '" + name + "' face " + std::to_string(f) +
                     " cannot be added (non-manifold or repeated)");
   }
-  if (PMP::does_self_intersect(sm))
+  if (options.check_self_intersections && PMP::does_self_intersect(sm))
     throwBadInput("mesh boolean: operand '" + name + "' intersects itself");
   return sm;
 }
@@ -117,16 +117,17 @@ void applyStep(ExactMesh& cur, ExactMesh tool, BooleanOp op, const std::string& 
 }  // namespace
 
 TriMesh applyBooleans(const TriMesh& base, const std::vector<BooleanStep>& steps,
-                      const std::string& base_name) {
-  ExactMesh cur = toExact(base, base_name);
+                      const std::string& base_name, const BooleanOptions& options) {
+  ExactMesh cur = toExact(base, base_name, options);
   for (size_t k = 0; k < steps.size(); ++k) {
     const BooleanStep& s = steps[k];
     const std::string name = s.name.empty() ? "step " + std::to_string(k) : s.name;
     if (cur.number_of_faces() == 0) {
-      if (s.op == BooleanOp::kUnion) cur = toExact(s.tool, name);
+      if (s.op == BooleanOp::kUnion) cur = toExact(s.tool, name, options);
       continue;  // empty minus / intersect anything is empty
     }
-    applyStep(cur, toExact(s.tool, name), s.op, "step '" + name + "' on '" + base_name + "'");
+    applyStep(cur, toExact(s.tool, name, options), s.op,
+              "step '" + name + "' on '" + base_name + "'");
   }
   return roundToDoubles(cur);
 }

@@ -34,11 +34,19 @@ TriMesh meshUnion(const TriMesh& a, const TriMesh& b);
 TriMesh meshDifference(const TriMesh& a, const TriMesh& b);
 TriMesh meshIntersection(const TriMesh& a, const TriMesh& b);
 
+/// How applyBooleans checks its operands.
+struct BooleanOptions {
+  /// Reject an operand that intersects itself (exact predicates, O(n log n) per operand).
+  /// Corefinement assumes none; a caller whose operands may carry tiny self-intersections away
+  /// from where the tools cut (the skin molds' cap fans) turns this off and checks its results.
+  bool check_self_intersections = true;
+};
+
 /// Applies steps in order to `base`, exactly, and rounds the result to doubles once.
 /// `base_name` names the base in error messages. Throws Error(kBadInput) for an invalid
 /// operand, Error(kNumerical) when CGAL cannot produce a closed result for a step.
 TriMesh applyBooleans(const TriMesh& base, const std::vector<BooleanStep>& steps,
-                      const std::string& base_name = "base");
+                      const std::string& base_name = "base", const BooleanOptions& options = {});
 
 /// The part of closed `mesh` in the half space {x : (x - p_W) · n_W <= 0} (n_W non-zero,
 /// not necessarily unit): the intersection with a box much larger than the mesh.

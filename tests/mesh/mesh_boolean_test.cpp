@@ -185,6 +185,25 @@ TEST(MeshBoolean, RejectsOpenOrInwardOperands) {
   TriMesh inward = mesh::makeBox(Vec3(0.01, 0.01, 0.01));
   inward.F.col(1).swap(inward.F.col(2));
   EXPECT_THROW(mesh::meshDifference(mesh::makeBox(Vec3(0.02, 0.02, 0.02)), inward), Error);
+  // An operand that intersects itself is refused unless the caller turns the check off.
+  const TriMesh two = mesh::concatenateMeshes(
+      mesh::makeBox(Vec3(0.02, 0.02, 0.02)),
+      mesh::makeBox(Vec3(0.02, 0.02, 0.02), rotated(Vec3(0.005, 0, 0), 0.3, Vec3::UnitZ())));
+  mesh::Frame away;
+  away.p_WF = Vec3(0.1, 0, 0);
+  const TriMesh far_box = mesh::makeBox(Vec3(0.01, 0.01, 0.01), away);
+  try {
+    mesh::meshUnion(two, far_box);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("intersects itself"), std::string::npos) << e.what();
+  }
+  mesh::BooleanOptions unchecked;
+  unchecked.check_self_intersections = false;
+  const TriMesh u =
+      mesh::applyBooleans(mesh::makeBox(Vec3(0.02, 0.02, 0.02)),
+                          {{mesh::BooleanOp::kUnion, far_box, "far box"}}, "box", unchecked);
+  EXPECT_NEAR(mesh::checkMesh(u).signed_volume_m3, 8e-6 + 1e-6, 1e-18);
   EXPECT_FALSE(mesh::selfIntersects(mesh::makeSphere(0.01, 12, 6)));
   EXPECT_TRUE(mesh::selfIntersects(mesh::concatenateMeshes(
       mesh::makeBox(Vec3(0.02, 0.02, 0.02)),

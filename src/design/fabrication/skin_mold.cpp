@@ -527,8 +527,13 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
   std::vector<const TriMesh*> parting_meshes = {&O};
   for (const mesh::BooleanStep& st : cavity_steps) parting_meshes.push_back(&st.tool);
   const std::string what = "mold of piece '" + piece.name + "'";
+  // The core's cap fans (and, rounded, the cavity) can carry tiny self-intersections where a
+  // cap meets the inner skin, away from every cut: corefinement copes with them, and every
+  // part is checked watertight below (a new parting offset is tried when one is not).
+  mesh::BooleanOptions bopt;
+  bopt.check_self_intersections = false;
   const TriMesh cavity =
-      mesh::applyBooleans(boxMesh(lo, hi), cavity_steps, "cavity block of the " + what);
+      mesh::applyBooleans(boxMesh(lo, hi), cavity_steps, "cavity block of the " + what, bopt);
   // Rounding the exact halves can leave zero-area slivers that no cleanup removes; a parting
   // plane a little to the side avoids the coincidence that made them.
   for (int attempt = 0; attempt < 3; ++attempt) {
@@ -559,14 +564,14 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
         cavity,
         {{mesh::BooleanOp::kIntersection, boxMesh(lo - pad, a_hi), "half space A"},
          {mesh::BooleanOp::kUnion, key_mesh, "keys"}},
-        "half A of the " + what);
+        "half A of the " + what, bopt);
     mold.half_b = mesh::applyBooleans(
         cavity,
         {{mesh::BooleanOp::kIntersection, boxMesh(b_lo, hi + pad), "half space B"},
          {mesh::BooleanOp::kDifference, key_mesh, "key sockets"}},
-        "half B of the " + what);
+        "half B of the " + what, bopt);
     mold.core = mesh::applyBooleans(core_solid, {{mesh::BooleanOp::kUnion, handle_mesh, "handle"}},
-                                    "core of the " + what);
+                                    "core of the " + what, bopt);
     // Rounding the exact results can leave needle faces of zero area (seen on the monster's and
     // lizard's torso halves): clean them as the STL will hold them.
     for (TriMesh* m : {&mold.half_a, &mold.half_b, &mold.core}) mesh::cleanRoundedBoolean(*m);
