@@ -43,7 +43,15 @@ foreach(dir ${TEST_DIRS})
       continue()
     endif()
     add_executable(${exe} ${srcs})
-    target_link_libraries(${exe} PRIVATE skinbot_lib GTest::gtest GTest::gtest_main GTest::gmock)
+    # Only the layers a test calls are loaded: every test is its own process (ctest runs each
+    # discovered test alone), and loading the report layer's OpenCV (imgcodecs, videoio) and
+    # OSMesa pulls in 276 shared libraries, 0.4 s CPU per process. With --as-needed the core,
+    # mesh, physics, motion and design tests no longer load them. libstdc++ comes first on the
+    # link line: every layer library also exports the std::string members it instantiates
+    # (C++20), and the first library that defines a symbol the test needs becomes needed.
+    target_link_libraries(${exe} PRIVATE stdc++ skinbot_lib GTest::gtest GTest::gtest_main
+                          GTest::gmock)
+    target_link_options(${exe} PRIVATE -Wl,--as-needed)
     target_compile_definitions(${exe} PRIVATE
       SKINBOT_TEST_DATA_DIR="${SKINBOT_TEST_DATA_DIR}"
       SKINBOT_GOLDEN_DIR="${SKINBOT_GOLDEN_DIR}"
