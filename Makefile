@@ -26,8 +26,10 @@ demo: build-cli
 	@OPENBLAS_NUM_THREADS=$(JOBS) $(BUILD_DIR)/src/skinbot run examples/beetle_walk.toml --out $(DEMO_OUT)
 	@echo "run directory: $(abspath $(DEMO_OUT))"
 
+# ctest runs $(JOBS) tests at once, each with one OpenBLAS thread: $(JOBS) threads per test
+# put $(JOBS) x $(JOBS) busy threads on $(JOBS) cores, spinning in the kernel.
 test: build
-	@cd $(BUILD_DIR) && OPENBLAS_NUM_THREADS=$(JOBS) ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
+	@cd $(BUILD_DIR) && OPENBLAS_NUM_THREADS=1 ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
 
 bench: build
 	@for b in $(BUILD_DIR)/tests/bench/bench_*; do [ -x "$$b" ] && OPENBLAS_NUM_THREADS=$(JOBS) $$b; done
