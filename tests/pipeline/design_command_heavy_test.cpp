@@ -1,8 +1,12 @@
-// End-to-end designs at full resolution (heavy): the cow robot from the third-party mesh
-// (robots/cow/cow.obj), input nobody here shaped, and the beetle with folding knees.
+// End-to-end designs (heavy): the cow robot from the third-party mesh (robots/cow/cow.obj),
+// input nobody here shaped, and the beetle with folding knees. The cow runs at the test size
+// (6000 skin vertices) by default and at its own 13,888 with SKINBOT_FULL=1 (its design: 45 s
+// CPU at 13,888, 31 s at 6000, measured). The folded beetle always runs at its own 14,152: at
+// 6000 its torso comes 13.7 mm too close to the skin (measured), so it stays full size.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <numeric>
@@ -43,16 +47,25 @@ int solidPieces(const skinbot::TriMesh& m) {
   return solids;
 }
 
+bool fullSize() {
+  const char* full = std::getenv("SKINBOT_FULL");
+  return full && std::string(full) == "1";
+}
+
+/// The cow's --skin-vertices argument at the test size; empty (the robot's own) with
+/// SKINBOT_FULL=1.
+std::string skinVerticesArg() { return fullSize() ? "" : " --skin-vertices 6000"; }
+
 TEST(DesignCowCli, CowDesignKeepsClearanceGluesSkinnedLinksAndWritesClosedParts) {
   const fs::path d = skinbot::test::freshCliDir("design_cow");
   const fs::path robot = fs::path(SKINBOT_SOURCE_DIR) / "robots" / "cow" / "robot.toml";
-  const auto r = skinbot::test::runSkinbot("design " + robot.string() + " --no-report --out " +
-                                           (d / "out").string());
+  const auto r = skinbot::test::runSkinbot("design " + robot.string() + skinVerticesArg() +
+                                           " --no-report --out " + (d / "out").string());
   ASSERT_EQ(r.code, 0) << r.output;
   const auto s = nlohmann::json::parse(skinbot::test::readText(d / "out" / "summary.json"));
   EXPECT_EQ(s["joints"].get<int>(), 16);
   EXPECT_EQ(s["inverted_tets"].get<int>(), 0);
-  EXPECT_GT(s["skin_vertices"].get<int>(), 10000);
+  EXPECT_GT(s["skin_vertices"].get<int>(), fullSize() ? 10000 : 5000);
   EXPECT_TRUE(s["clearance_ok"].get<bool>()) << s["min_clearance_m"] << " at "
                                              << s["min_clearance_at"];
   EXPECT_GE(s["min_clearance_m"].get<double>(), s["required_clearance_m"].get<double>());

@@ -97,7 +97,10 @@ TEST(Cli, RunWritesACompleteRunDirectory) {
 
 TEST(Cli, SameInputGivesIdenticalRenders) {
   const fs::path d = freshDir("determinism");
-  write(d / "s.toml", smallScenario("beetle", "video = false\nreport = false\n"));
+  // At 3000 skin vertices (as RunWritesACompleteRunDirectory): the renders' determinism does
+  // not depend on the resolution, and two designs at the robot's 14,152 cost 13 s CPU each.
+  write(d / "s.toml", smallScenario("beetle", "video = false\nreport = false\n",
+                                    "enabled = false\nskin_vertices = 3000\n"));
   ASSERT_EQ(run("run " + (d / "s.toml").string() + " --out " + (d / "a").string()).code, 0);
   ASSERT_EQ(run("run " + (d / "s.toml").string() + " --out " + (d / "b").string()).code, 0);
   for (const char* v : {"front", "side", "top", "perspective"}) {
