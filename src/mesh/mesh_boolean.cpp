@@ -1,4 +1,5 @@
-// CGAL corefinement behind mesh/mesh_boolean.h. Keep CGAL includes in this file only.
+// CGAL corefinement behind mesh/mesh_boolean.h: skinbot's one exact-boolean translation unit
+// (printed parts, bracing units, trimmed parts and skin molds). Keep CGAL includes here.
 #include "mesh/mesh_boolean.h"
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
@@ -23,7 +24,7 @@ using ExactMesh = CGAL::Surface_mesh<Kernel::Point_3>;
 namespace PMP = CGAL::Polygon_mesh_processing;
 
 /// Checks the preconditions of corefinement on a double mesh and converts it.
-ExactMesh toExact(const TriMesh& m, const std::string& name) {
+ExactMesh toExact(const TriMesh& m, const std::string& name, const BooleanOptions& options) {
   const MeshReport rep = checkMesh(m, 0.0);
   if (!rep.closed() || !rep.manifold() || !rep.oriented() || !(rep.signed_volume_m3 > 0)) {
     std::string msg = "mesh boolean: operand '" + name +
@@ -44,7 +45,7 @@ ExactMesh toExact(const TriMesh& m, const std::string& name) {
       throwBadInput("mesh boolean: operand '" + name + "' face " + std::to_string(f) +
                     " cannot be added (non-manifold or repeated)");
   }
-  if (PMP::does_self_intersect(sm))
+  if (options.check_self_intersections && PMP::does_self_intersect(sm))
     throwBadInput("mesh boolean: operand '" + name + "' intersects itself");
   return sm;
 }
@@ -70,6 +71,20 @@ TriMesh toDouble(ExactMesh& sm) {
     }
     ++r;
   }
+  return m;
+}
+
+/// The exact result rounded to doubles. Rounding leaves needles and caps where exact points
+/// were ~1e-18 m apart: they are removed (removeSlivers at 1e-9 of the bounding box
+/// diagonal) unless that would open the mesh or make it non-manifold (then the rounded
+/// mesh is returned as it is).
+TriMesh roundToDoubles(ExactMesh& sm) {
+  TriMesh m = toDouble(sm);
+  if (m.numVertices() == 0) return m;
+  const double diag = (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm();
+  TriMesh cleaned = removeSlivers(m, 1e-9 * diag);
+  const MeshReport rep = checkMesh(cleaned, 0.0);
+  if (rep.closed() && rep.manifold() && rep.oriented() && cleaned.numFaces() > 0) return cleaned;
   return m;
 }
 
@@ -102,22 +117,19 @@ void applyStep(ExactMesh& cur, ExactMesh tool, BooleanOp op, const std::string& 
 }  // namespace
 
 TriMesh applyBooleans(const TriMesh& base, const std::vector<BooleanStep>& steps,
-                      const std::string& base_name) {
-  ExactMesh cur = toExact(base, base_name);
+                      const std::string& base_name, const BooleanOptions& options) {
+  ExactMesh cur = toExact(base, base_name, options);
   for (size_t k = 0; k < steps.size(); ++k) {
     const BooleanStep& s = steps[k];
     const std::string name = s.name.empty() ? "step " + std::to_string(k) : s.name;
     if (cur.number_of_faces() == 0) {
-      if (s.op == BooleanOp::kUnion) cur = toExact(s.tool, name);
+      if (s.op == BooleanOp::kUnion) cur = toExact(s.tool, name, options);
       continue;  // empty minus / intersect anything is empty
     }
-    applyStep(cur, toExact(s.tool, name), s.op, "step '" + name + "' on '" + base_name + "'");
+    applyStep(cur, toExact(s.tool, name, options), s.op,
+              "step '" + name + "' on '" + base_name + "'");
   }
-  // Rounding leaves needles and caps where exact points were ~1e-18 m apart.
-  TriMesh m = toDouble(cur);
-  if (m.numVertices() == 0) return m;
-  const double diag = (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm();
-  return removeSlivers(m, 1e-9 * diag);
+  return roundToDoubles(cur);
 }
 
 TriMesh meshUnion(const TriMesh& a, const TriMesh& b) {

@@ -1,6 +1,7 @@
 #pragma once
 /// Booleans of closed triangle meshes (CGAL Polygon Mesh Processing corefinement with exact
-/// constructions; the only CGAL translation unit of the parts pipeline).
+/// constructions): skinbot's one boolean module, used by the printed parts, the bracing
+/// units, the part trimming and the skin molds.
 ///
 /// Every operand must be closed, manifold, outward oriented (positive signed volume) and free
 /// of self-intersections; these are checked and violations throw Error(kBadInput) naming the
@@ -8,7 +9,9 @@
 /// applyBooleans stays exact between its steps. Results may be empty (no faces) when the
 /// operands do not overlap (intersection) or the tool swallows the base (difference).
 /// Rounding slivers (needles and caps thinner than 1e-9 of the result's bounding box
-/// diagonal) are removed (mesh/remove_slivers.h).
+/// diagonal) are removed (mesh/remove_slivers.h) when that keeps the result closed,
+/// manifold and oriented. A result that will be written as STL may still need
+/// cleanRoundedBoolean (float precision).
 #include <string>
 #include <vector>
 
@@ -31,11 +34,19 @@ TriMesh meshUnion(const TriMesh& a, const TriMesh& b);
 TriMesh meshDifference(const TriMesh& a, const TriMesh& b);
 TriMesh meshIntersection(const TriMesh& a, const TriMesh& b);
 
+/// How applyBooleans checks its operands.
+struct BooleanOptions {
+  /// Reject an operand that intersects itself (exact predicates, O(n log n) per operand).
+  /// Corefinement assumes none; a caller whose operands may carry tiny self-intersections away
+  /// from where the tools cut (the skin molds' cap fans) turns this off and checks its results.
+  bool check_self_intersections = true;
+};
+
 /// Applies steps in order to `base`, exactly, and rounds the result to doubles once.
 /// `base_name` names the base in error messages. Throws Error(kBadInput) for an invalid
 /// operand, Error(kNumerical) when CGAL cannot produce a closed result for a step.
 TriMesh applyBooleans(const TriMesh& base, const std::vector<BooleanStep>& steps,
-                      const std::string& base_name = "base");
+                      const std::string& base_name = "base", const BooleanOptions& options = {});
 
 /// The part of closed `mesh` in the half space {x : (x - p_W) · n_W <= 0} (n_W non-zero,
 /// not necessarily unit): the intersection with a box much larger than the mesh.
