@@ -108,7 +108,7 @@ bool labelContacts(const StepContext& c) {
 
 }  // namespace
 
-void initialActiveSet(const CoupledModel& m, CoupledData& d) {
+void initialActiveSet(const CoupledModel& m, CoupledData& d, bool warm) {
   const fem::IncrementalPotentialTerms& T = d.fem.terms;
   const double gz = m.contact.ground_z_m;
   if (!m.contact.enabled) {
@@ -119,6 +119,11 @@ void initialActiveSet(const CoupledModel& m, CoupledData& d) {
     const int vtx = d.candidates[k];
     if (d.contact_mode[k] == ContactMode::kFree && T.x_hat[3 * vtx + 2] < gz) {
       d.contact_mode[k] = ContactMode::kStick;
+      d.contact_anchor[k] = d.fem.x.segment<2>(3 * vtx);
+    } else if (warm && d.contact_mode[k] == ContactMode::kSlide) {
+      // Warm start: it slid at the end of the last step; the rounds stop it where the slip
+      // reverses (labelContacts). Its normal force (d.contact_force) and slip direction
+      // (d.ws.slide_dir) are the last step's.
       d.contact_anchor[k] = d.fem.x.segment<2>(3 * vtx);
     } else if (d.contact_mode[k] != ContactMode::kFree) {
       // Every step starts from static friction; the rounds switch to sliding where the holding
@@ -133,7 +138,8 @@ void runContactRounds(const StepContext& c, const fem::NewtonOptions& newton,
                       CoupledStepReport& rep) {
   const CoupledModel& m = c.m;
   CoupledData& d = c.d;
-  std::fill(d.ws.slide_dir.begin(), d.ws.slide_dir.end(), Vec2::Zero());
+  if (!c.solver.warm_start_contacts)
+    std::fill(d.ws.slide_dir.begin(), d.ws.slide_dir.end(), Vec2::Zero());
   for (int round = 0; round < m.contact.max_rounds; ++round) {
     ++rep.contact_rounds;
     applyRoundConstraints(c);

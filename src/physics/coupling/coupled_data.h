@@ -18,6 +18,36 @@ namespace skinbot::physics::coupling {
 /// Contact mode of one candidate vertex.
 enum class ContactMode : char { kFree, kStick, kSlide };
 
+/// How coupledStep solves each round's Newton system (the speed work of issue 12). The defaults
+/// are the fast path; reference() is the behaviour before it (a fresh factorization at every
+/// Newton iterate), kept to measure the fast path's error against (coupled_newton_test,
+/// tests/bench/bench_walk.cpp).
+struct CoupledSolverOptions {
+  /// Newton stops when the largest free force residual is at most this fraction of the robot's
+  /// weight (skeleton + skin, N), or at NewtonOptions::residual_tolerance_n if larger. (0, 1).
+  double force_tolerance_fraction = 1e-5;
+  /// Simplicial CHOLMOD factorization of the skin system (false: supernodal, the reference).
+  bool simplicial_factor = true;
+  /// Start each step's contact rounds from the previous step's labels: vertices that ended it
+  /// sliding start sliding along their last slip direction with their last normal force
+  /// (false: every contact restarts as stick, the reference).
+  bool warm_start_contacts = true;
+  /// Newton iterates of a round that may reuse the round's last numeric factorization (a chord
+  /// step, re-solved with the current gradient and coupling) before a fresh one; a fresh one
+  /// is also made when the residual falls by less than half or the step is not a descent
+  /// direction. 0: a fresh factorization at every iterate (the reference). >= 0.
+  int max_factor_reuse = 0;
+  /// The reference path: the behaviour before issue 12's speed work (supernodal, a fresh
+  /// factorization at every Newton iterate, every contact restarting as stick).
+  static CoupledSolverOptions reference() {
+    CoupledSolverOptions o;
+    o.simplicial_factor = false;
+    o.warm_start_contacts = false;
+    o.max_factor_reuse = 0;
+    return o;
+  }
+};
+
 /// What one coupled step did (also kept in CoupledData::last).
 struct CoupledStepReport {
   int step_index = 0;
@@ -43,6 +73,8 @@ struct CoupledStepReport {
   /// pattern's set-up); factorization_s includes re-analyses after a self-collision pattern change.
   double assembly_s = 0, factorization_s = 0, solve_s = 0, skeleton_s = 0, total_s = 0;
   double collision_s = 0;
+  double line_search_s = 0;  ///< merit evaluations of the line searches (s)
+  int factorizations = 0;    ///< numeric factorizations of the skin system in the step
 };
 
 /// How each joint is driven in the current contact round of a step (per joint, nj entries).

@@ -3,6 +3,7 @@
 // backtracking (Armijo) line search (coupled_stages.h).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "core/error.h"
@@ -43,15 +44,20 @@ void refreshGradient(const StepContext& c, const JointSetup& js) {
   }
 }
 
-/// The Newton direction (d.dw, d.dy, d.ws.dyg) of the assembled system: one factorization of
-/// Hff, Y = Hff^-1 P and z = Hff^-1 g_F, the skeleton's Schur complement (imposed joints held)
-/// and the skin's back-substitution. Returns the directional derivative of Phi along it.
-double newtonDirection(const StepContext& c, const JointSetup& js, int it, CoupledStepReport& rep) {
+/// The Newton direction (d.dw, d.dy, d.ws.dyg) of the assembled system: a factorization of
+/// Hff (fresh, or with `fresh` false the round's last one: a chord step), Y = Hff^-1 P and
+/// z = Hff^-1 g_F, the skeleton's Schur complement (imposed joints held) and the skin's
+/// back-substitution. Returns the directional derivative of Phi along it.
+double newtonDirection(const StepContext& c, const JointSetup& js, int it, bool fresh,
+                       CoupledStepReport& rep) {
   CoupledData& d = c.d;
   CoupledStepWorkspace& ws = d.ws;
   double t0 = nowSeconds();
-  analyzeIfNeeded(d);
-  d.factor.factorize(d.Hff);
+  if (fresh) {
+    analyzeIfNeeded(d, c.solver.simplicial_factor);
+    d.factor.factorize(d.Hff);
+    ++rep.factorizations;
+  }
   rep.factorization_s += nowSeconds() - t0;
   t0 = nowSeconds();
   d.factor.solve(d.P, d.Y);    // Y = Hff^-1 B
@@ -134,8 +140,11 @@ NewtonResult solveRound(const StepContext& c, const JointSetup& js, const fem::N
       d.w[c.base + j] = js.target_step_rad[j];
   // Forces balance to 1e-5 of the robot's weight (absolute tolerances stall at round-off).
   const double weight = std::max(1.0, 9.81 * (c.m.skeleton.totalMass() + c.m.skin.total_mass_kg));
-  const double force_tol = std::max(opt.residual_tolerance_n, 1e-5 * weight);
+  const double force_tol =
+      std::max(opt.residual_tolerance_n, c.solver.force_tolerance_fraction * weight);
   const double step_tol = std::max(opt.step_tolerance_m, 1e-9);
+  int reused = 0;  // chord steps since the round's last fresh factorization
+  double last_resid = std::numeric_limits<double>::infinity();
   for (int it = 0; it < opt.max_iterations; ++it) {
     // ---- assemble; stop at force balance ----
     const double t0 = nowSeconds();
@@ -151,8 +160,19 @@ NewtonResult solveRound(const StepContext& c, const JointSetup& js, const fem::N
       break;
     }
     // ---- direction and line search ----
-    const double slope = newtonDirection(c, js, it, rep);
+    // A fresh factorization on the round's first iterate (its constraints are new), after
+    // max_factor_reuse chord steps, and when the last chord step did not halve the residual.
+    bool fresh = it == 0 || reused >= c.solver.max_factor_reuse || sv.resid > 0.5 * last_resid;
+    last_resid = sv.resid;
+    double slope = newtonDirection(c, js, it, fresh, rep);
+    if (!fresh && !(slope < 0)) {  // the stale factor gave no descent: refactor
+      fresh = true;
+      slope = newtonDirection(c, js, it, true, rep);
+    }
+    reused = fresh ? 0 : reused + 1;
+    const double tl = nowSeconds();
     const LineSearch ls = lineSearch(c, js, opt, sv.phi, slope, rep);
+    rep.line_search_s += nowSeconds() - tl;
     if (it >= 25)  // a slow solve: say why (only then is the message built)
       log::debug(stepName(rep.step_index) + ": Newton iteration " + std::to_string(it) +
                  " residual " + std::to_string(sv.resid) + " alpha " + std::to_string(ls.alpha) +

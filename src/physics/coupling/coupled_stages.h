@@ -31,9 +31,11 @@ struct StepContext {
   double dt;  ///< model.timestep_s (s)
   int nv, nx, ng, nj;
   int base;  ///< index of the first joint dof in v (6 with a floating base, else 0)
+  CoupledSolverOptions solver;  ///< fast path or reference (coupled_data.h)
 };
 
-StepContext makeContext(const CoupledModel& m, CoupledData& d);
+StepContext makeContext(const CoupledModel& m, CoupledData& d,
+                        const CoupledSolverOptions& solver = {});
 
 /// "coupled step <index>", for messages; built only when a message is.
 std::string stepName(int step_index);
@@ -73,7 +75,9 @@ SystemValues assembleNewtonSystem(const StepContext& c, const VecX& q_start, con
                                   const VecX& w, VecX& y);
 
 /// Symbolic analysis on the first factorization and after a self-collision pattern change.
-void analyzeIfNeeded(CoupledData& d);
+/// Before the first analysis, d.factor is made simplicial or supernodal as `simplicial` says
+/// (CoupledSolverOptions::simplicial_factor); later calls keep the kind it has.
+void analyzeIfNeeded(CoupledData& d, bool simplicial = false);
 
 // ---- Newton (coupled_newton.cpp) ----
 
@@ -94,7 +98,9 @@ NewtonResult solveRound(const StepContext& c, const JointSetup& js, const fem::N
 
 /// Initial active set of the step: every candidate in contact restarts as kStick at its
 /// current (x, y); a free one whose predictor x_hat is below the ground becomes kStick.
-void initialActiveSet(const CoupledModel& m, CoupledData& d);
+/// With `warm` (CoupledSolverOptions::warm_start_contacts) a vertex that ended the previous
+/// step sliding starts sliding along d.ws.slide_dir with its last normal force.
+void initialActiveSet(const CoupledModel& m, CoupledData& d, bool warm = false);
 
 /// The active-set rounds of one step (at most contact.max_rounds), each a solveRound; updates
 /// d.contact_mode, d.contact_force, d.contact_anchor and d.ws.joints (saturation) and the

@@ -156,7 +156,7 @@ void predict(const StepContext& c, const Actuation& act, CoupledStepReport& rep)
   }
   d.ws.base_force = m.skin.gravity_force_W;
   if (act.skin_force_n.size() != 0) d.ws.base_force += act.skin_force_n;
-  initialActiveSet(m, d);
+  initialActiveSet(m, d, c.solver.warm_start_contacts);
   d.w = c.dt * d.v;
   d.y = d.collision.self_pairs.empty() ? T.x_hat : d.fem.x;
 }
@@ -233,10 +233,11 @@ void reportStep(const StepContext& c, CoupledStepReport& rep) {
 }  // namespace stages
 
 CoupledStepReport coupledStep(const CoupledModel& m, CoupledData& d, const Actuation& act,
-                              const fem::NewtonOptions& newton) {
+                              const fem::NewtonOptions& newton,
+                              const CoupledSolverOptions& solver) {
   namespace st = stages;
   const double t_start = nowSeconds();
-  const st::StepContext c = st::makeContext(m, d);
+  const st::StepContext c = st::makeContext(m, d, solver);
   st::checkActuation(c, act);
   CoupledStepReport rep;
   rep.step_index = d.step_index;

@@ -49,7 +49,8 @@ struct Actuation {
 /// unchanged) when the step produces non-finite values or inverts a skin tetrahedron that the
 /// line search cannot avoid.
 CoupledStepReport coupledStep(const CoupledModel& model, CoupledData& data, const Actuation& act,
-                              const fem::NewtonOptions& newton = {});
+                              const fem::NewtonOptions& newton = {},
+                              const CoupledSolverOptions& solver = {});
 
 /// Total mechanical energy (J): skeleton kinetic + gravity, skin kinetic + elastic + gravity.
 double totalEnergy(const CoupledModel& model, CoupledData& data);

@@ -18,7 +18,7 @@
 namespace skinbot::physics::coupling::stages {
 namespace mb = physics::multibody;
 
-StepContext makeContext(const CoupledModel& m, CoupledData& d) {
+StepContext makeContext(const CoupledModel& m, CoupledData& d, const CoupledSolverOptions& solver) {
   const auto& sk = m.skeleton;
   return StepContext{m,
                      d,
@@ -27,7 +27,8 @@ StepContext makeContext(const CoupledModel& m, CoupledData& d) {
                      m.skin.numDofs(),
                      static_cast<int>(m.glue.size()),
                      sk.numJoints(),
-                     sk.floating_base ? 6 : 0};
+                     sk.floating_base ? 6 : 0,
+                     solver};
 }
 
 std::string stepName(int step_index) { return "coupled step " + std::to_string(step_index); }
@@ -209,7 +210,12 @@ SystemValues assembleNewtonSystem(const StepContext& c, const VecX& q_start, con
   return sv;
 }
 
-void analyzeIfNeeded(CoupledData& d) {
+void analyzeIfNeeded(CoupledData& d, bool simplicial) {
+  if (!d.factor.analyzed() && d.factor.analyzeCount() == 0) {
+    linalg::SparseCholeskyOptions o;
+    o.force_simplicial = simplicial;
+    d.factor = linalg::SparseCholesky(o);
+  }
   if (!d.factor.analyzed() || d.collision.pattern_changed ||
       d.factor.analyzedNonZeros() != d.Hff.nonZeros()) {
     d.factor.analyze(d.Hff);

@@ -86,7 +86,11 @@ struct SparseCholesky::Impl {
   explicit Impl(const SparseCholeskyOptions& o) : options(o) {
     cholmod_start(&common);
     common.print = 0;  // errors are reported through skinbot::Error instead of stdout
-    common.supernodal = o.force_supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_AUTO;
+    common.supernodal = o.force_simplicial   ? CHOLMOD_SIMPLICIAL
+                        : o.force_supernodal ? CHOLMOD_SUPERNODAL
+                                             : CHOLMOD_AUTO;
+    // A simplicial factor stays LL^T (not CHOLMOD's default LDL^T), like the supernodal one.
+    if (o.force_simplicial) common.final_ll = 1;
   }
   ~Impl() {
     freeFactor();

@@ -34,6 +34,10 @@ struct SparseCholeskyOptions {
   /// Force a supernodal factorization (true, default: fastest for 3D meshes) or let CHOLMOD
   /// choose between simplicial and supernodal from the flop count (false).
   bool force_supernodal = true;
+  /// Force a simplicial (column-by-column, no BLAS) LL^T instead; overrides force_supernodal.
+  /// Faster than supernodal for the coupled step's few-thousand-dof skin matrices (measured in
+  /// tests/bench/bench_walk.cpp), where the supernodes are too small for BLAS to pay off.
+  bool force_simplicial = false;
 };
 
 /// Sparse symmetric positive definite factorization A = L L^T (with a fill-reducing permutation).
