@@ -2,7 +2,7 @@
 // (tests/physics/coupling/beetle_walk_fixture.h), the case every motion check runs.
 //   BM_CoupledStep_beetleWalk_skinbot/V/R  V skin vertices; R: 0 fast path (default options),
 //                                          1 reference path (CoupledSolverOptions::reference),
-//                                          2 reference + simplicial, 3 fast + factor reuse
+//                                          2 reference + simplicial, 3 2 + warm contacts
 //   BM_WalkAccuracy_beetle/V/T             T ms of the walk with the fast path, the reference and
 //                                          the reference at a perturbed tolerance (noise floor);
 //                                          counters: largest root (m), joint (rad) and skin
@@ -38,13 +38,14 @@ physics::fem::NewtonOptions checkNewton() {
   return n;
 }
 
-/// R of the benchmark: 0 the defaults (fast path), 1 the reference, 2 the reference with a
-/// simplicial factor, 3 the defaults with factor reuse (max_factor_reuse = 3).
+/// R of the benchmark: 1 the reference, 2 the reference with a simplicial factor, 3 that with
+/// warm-started contact labels (rejected: another active set, see coupled_data.h), 0 the
+/// defaults (simplicial factor and chord steps on a reused factor).
 cp::CoupledSolverOptions solverOptions(int r) {
-  cp::CoupledSolverOptions o = r == 1 || r == 2 ? cp::CoupledSolverOptions::reference()
-                                                : cp::CoupledSolverOptions{};
-  if (r == 2) o.simplicial_factor = true;
-  if (r == 3) o.max_factor_reuse = 3;
+  if (r == 0) return cp::CoupledSolverOptions{};
+  cp::CoupledSolverOptions o = cp::CoupledSolverOptions::reference();
+  o.simplicial_factor = r >= 2;
+  o.warm_start_contacts = r >= 3;
   return o;
 }
 
@@ -132,13 +133,16 @@ void BM_WalkAccuracy_beetle(benchmark::State& state) {
 BENCHMARK(BM_CoupledStep_beetleWalk_skinbot)
     ->Args({1500, 1})
     ->Args({1500, 2})
-    ->Args({1500, 0})
     ->Args({1500, 3})
+    ->Args({1500, 0})
     ->Args({3000, 1})
     ->Args({3000, 0})
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
     ->Iterations(20);
-BENCHMARK(BM_WalkAccuracy_beetle)->Args({1500, 1000})->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_WalkAccuracy_beetle)
+    ->Args({1000, 500})
+    ->Args({1500, 1000})->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

@@ -26,17 +26,21 @@ struct CoupledSolverOptions {
   /// Newton stops when the largest free force residual is at most this fraction of the robot's
   /// weight (skeleton + skin, N), or at NewtonOptions::residual_tolerance_n if larger. (0, 1).
   double force_tolerance_fraction = 1e-5;
-  /// Simplicial CHOLMOD factorization of the skin system (false: supernodal, the reference).
+  /// Simplicial CHOLMOD factorization of the skin system (false: supernodal, the reference);
+  /// the same result to round-off (1e-15 m on the walking beetle), 1.8x faster at 1.5k vertices.
   bool simplicial_factor = true;
   /// Start each step's contact rounds from the previous step's labels: vertices that ended it
   /// sliding start sliding along their last slip direction with their last normal force
-  /// (false: every contact restarts as stick, the reference).
-  bool warm_start_contacts = true;
+  /// (false: every contact restarts as stick, the reference). Off by default: it saves a
+  /// quarter of the rounds on the walking beetle but lands on another active set, 5 mm of skin
+  /// and 0.01 rad of joint angle from the reference in 0.08 s (noise floor 5e-8 m, 2e-7 rad;
+  /// measured at 500 vertices, coupled_newton_test's case).
+  bool warm_start_contacts = false;
   /// Newton iterates of a round that may reuse the round's last numeric factorization (a chord
   /// step, re-solved with the current gradient and coupling) before a fresh one; a fresh one
   /// is also made when the residual falls by less than half or the step is not a descent
   /// direction. 0: a fresh factorization at every iterate (the reference). >= 0.
-  int max_factor_reuse = 0;
+  int max_factor_reuse = 3;
   /// The reference path: the behaviour before issue 12's speed work (supernodal, a fresh
   /// factorization at every Newton iterate, every contact restarting as stick).
   static CoupledSolverOptions reference() {

@@ -1,0 +1,54 @@
+// The coupled step's fast path (CoupledSolverOptions defaults: simplicial factor, chord steps
+// on a reused factor) against the reference path (CoupledSolverOptions::reference(): the solver
+// before issue 12) on the walking beetle: a servo-driven trot with feet lifting off and touching
+// down, at a small skin and the motion checks' Newton budget (8 iterations).
+#include <gtest/gtest.h>
+
+#include "physics/coupling/beetle_walk_fixture.h"
+#include "physics/coupling/coupled_step.h"
+
+namespace {
+using namespace skinbot;
+namespace cp = skinbot::physics::coupling;
+
+std::vector<test::WalkSample> walkFor(const test::BeetleWalk& b, int steps,
+                                      const cp::CoupledSolverOptions& so, int* factorizations) {
+  physics::fem::NewtonOptions newton;
+  newton.max_iterations = 8;  // motion/track_plan.cpp's budget
+  cp::CoupledData d(b.model, b.q0);
+  std::vector<test::WalkSample> out;
+  const int nj = b.model.skeleton.numJoints();
+  for (int s = 0; s < steps; ++s) {
+    const cp::CoupledStepReport r = cp::coupledStep(b.model, d, test::walkActuation(b, s), newton, so);
+    if (factorizations) *factorizations += r.factorizations;
+    out.push_back({d.q.head<3>(), d.q.tail(nj), d.fem.x});
+  }
+  return out;
+}
+
+TEST(CoupledNewton, FastPathMatchesTheReferenceOnTheWalkingBeetle) {
+  const test::BeetleWalk b = test::makeBeetleWalk(500);
+  const int steps = 16;  // 0.08 s: the swing pair lifts off, the stance pair takes the weight
+  int f_ref = 0, f_fast = 0;
+  const auto ref = walkFor(b, steps, cp::CoupledSolverOptions::reference(), &f_ref);
+  const auto fast = walkFor(b, steps, cp::CoupledSolverOptions{}, &f_fast);
+  const test::WalkDifference diff = test::compareWalks(ref, fast);
+  EXPECT_LT(diff.root_m, 1e-4);
+  EXPECT_LT(diff.skin_m, 1e-4);
+  EXPECT_LT(diff.joint_rad, 1e-3);
+  // The robot did move: the comparison is not of two standing-still runs.
+  double moved = 0;
+  for (int v = 0; v < ref.back().skin.size() / 3; ++v)
+    moved = std::max(moved, (ref.back().skin.segment<3>(3 * v) -
+                             b.design.shell.tets.V.row(v).transpose()).norm());
+  EXPECT_GT(moved, 1e-3);
+  EXPECT_LE(f_fast, f_ref);
+  // Determinism: the fast path run again gives the same states bit for bit.
+  const auto again = walkFor(b, 4, cp::CoupledSolverOptions{}, nullptr);
+  for (size_t i = 0; i < again.size(); ++i) {
+    EXPECT_EQ(again[i].skin, fast[i].skin) << "step " << i;
+    EXPECT_EQ(again[i].joints, fast[i].joints) << "step " << i;
+  }
+}
+
+}  // namespace
