@@ -3,8 +3,9 @@
 //   BM_CoupledStep_beetleWalk_skinbot/V/R  V skin vertices; R: 0 fast path (default options),
 //                                          1 reference path (CoupledSolverOptions::reference),
 //                                          2 reference + simplicial, 3 2 + warm contacts
-//   BM_WalkAccuracy_beetle/V/T             T ms of the walk with the fast path, the reference and
-//                                          the reference at a perturbed tolerance (noise floor);
+//   BM_WalkAccuracy_beetle/V/T/R           T ms of the walk with the options R (as above), the
+//                                          reference and the reference at half its force
+//                                          tolerance (noise floor);
 //                                          counters: largest root (m), joint (rad) and skin
 //                                          vertex (m) differences to the reference
 // Timed steps start after the gait's 0.1 s ramp-in (untimed). Counters: median and mean step
@@ -114,7 +115,8 @@ void BM_WalkAccuracy_beetle(benchmark::State& state) {
   for (auto _ : state) {
     const auto ref = runWalk(b, steps, newton, cp::CoupledSolverOptions::reference(), &t_ref);
     const auto noise = runWalk(b, steps, newton, perturbed, nullptr);
-    const auto fast = runWalk(b, steps, newton, cp::CoupledSolverOptions{}, &t_fast);
+    const auto fast =
+        runWalk(b, steps, newton, solverOptions(static_cast<int>(state.range(2))), &t_fast);
     const test::WalkDifference dn = test::compareWalks(ref, noise);
     const test::WalkDifference df = test::compareWalks(ref, fast);
     state.counters["noise_root_m"] = dn.root_m;
@@ -141,8 +143,9 @@ BENCHMARK(BM_CoupledStep_beetleWalk_skinbot)
     ->MeasureProcessCPUTime()
     ->Iterations(20);
 BENCHMARK(BM_WalkAccuracy_beetle)
-    ->Args({1000, 500})
-    ->Args({1500, 1000})->Unit(benchmark::kSecond)->Iterations(1);
+    ->Args({1000, 500, 0})
+    ->Args({1000, 500, 2})
+    ->Args({1500, 1000, 0})->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

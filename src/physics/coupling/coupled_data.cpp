@@ -32,6 +32,7 @@ void sizeStepWorkspace(const CoupledModel& model, int num_candidates, CoupledSte
   ws.schur = Eigen::LDLT<MatX>(nv);
   ws.dyg = VecX::Zero(3 * ng);
   ws.nv_tmp = VecX::Zero(nv);
+  ws.factor_constrained.assign(static_cast<size_t>(nx), 0);
   ws.q_next = VecX::Zero(nq);
   ws.v_next = VecX::Zero(nv);
   ws.xd_next = VecX::Zero(nx);

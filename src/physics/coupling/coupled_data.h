@@ -39,7 +39,9 @@ struct CoupledSolverOptions {
   /// Newton iterates of a round that may reuse the round's last numeric factorization (a chord
   /// step, re-solved with the current gradient and coupling) before a fresh one; a fresh one
   /// is also made when the residual falls by less than half or the step is not a descent
-  /// direction. 0: a fresh factorization at every iterate (the reference). >= 0.
+  /// direction. A later round of the step starts with a chord step on the factor of the
+  /// round before when its constraints only add to that factor's (no dof released).
+  /// 0: a fresh factorization at every iterate (the reference). >= 0.
   int max_factor_reuse = 3;
   /// The reference path: the behaviour before issue 12's speed work (supernodal, a fresh
   /// factorization at every Newton iterate, every contact restarting as stick).
@@ -116,6 +118,10 @@ struct CoupledStepWorkspace {
   Eigen::LDLT<MatX> schur;  ///< factorization of Sc
   VecX dyg;                 ///< 3 ng: glue-dof motion Jg dw (m)
   VecX nv_tmp;              ///< nv: product temporary (keeps Eigen's evaluation order)
+  /// nx: constrained_dof when d.factor was last factorized; factor_in_step: that was in this
+  /// step (a later round may reuse it when it frees no dof, CoupledSolverOptions).
+  std::vector<char> factor_constrained;
+  bool factor_in_step = false;
   // ---- commit ----
   VecX q_next;      ///< nq
   VecX v_next;      ///< nv

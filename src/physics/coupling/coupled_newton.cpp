@@ -45,7 +45,7 @@ void refreshGradient(const StepContext& c, const JointSetup& js) {
 }
 
 /// The Newton direction (d.dw, d.dy, d.ws.dyg) of the assembled system: a factorization of
-/// Hff (fresh, or with `fresh` false the round's last one: a chord step), Y = Hff^-1 P and
+/// Hff (fresh, or with `fresh` false the step's last one: a chord step), Y = Hff^-1 P and
 /// z = Hff^-1 g_F, the skeleton's Schur complement (imposed joints held) and the skin's
 /// back-substitution. Returns the directional derivative of Phi along it.
 double newtonDirection(const StepContext& c, const JointSetup& js, int it, bool fresh,
@@ -57,6 +57,8 @@ double newtonDirection(const StepContext& c, const JointSetup& js, int it, bool 
     analyzeIfNeeded(d, c.solver.simplicial_factor);
     d.factor.factorize(d.Hff);
     ++rep.factorizations;
+    ws.factor_constrained = d.constrained_dof;  // same size: no allocation
+    ws.factor_in_step = true;
   }
   rep.factorization_s += nowSeconds() - t0;
   t0 = nowSeconds();
@@ -85,6 +87,13 @@ double newtonDirection(const StepContext& c, const JointSetup& js, int it, bool 
     throwNumerical(stepName(rep.step_index) + ": non-finite Newton step at iteration " +
                    std::to_string(it));
   return d.g_w.dot(d.dw) + ws.gF.dot(d.dy) + ws.gG.dot(ws.dyg);
+}
+
+/// True if every dof constrained in `old_set` is constrained in `now` (3 #V flags each).
+bool constraintsContain(const std::vector<char>& now, const std::vector<char>& old_set) {
+  for (size_t i = 0; i < now.size(); ++i)
+    if (old_set[i] && !now[i]) return false;
+  return true;
 }
 
 struct LineSearch {
@@ -143,9 +152,16 @@ NewtonResult solveRound(const StepContext& c, const JointSetup& js, const fem::N
   const double force_tol =
       std::max(opt.residual_tolerance_n, c.solver.force_tolerance_fraction * weight);
   const double step_tol = std::max(opt.step_tolerance_m, 1e-9);
-  int reused = 0;  // chord steps since the round's last fresh factorization
+  // A round whose constraints only add to those of the step's current factor (no dof released:
+  // a released dof has an identity row there) starts with a chord step on it.
+  const bool carry_factor = c.solver.max_factor_reuse > 0 && d.ws.factor_in_step &&
+                            constraintsContain(d.constrained_dof, d.ws.factor_constrained);
+  int reused = 0;  // chord steps since the last fresh factorization
   double last_resid = std::numeric_limits<double>::infinity();
-  for (int it = 0; it < opt.max_iterations; ++it) {
+  // NewtonOptions::max_iterations bounds the fresh (Newton) iterations; the chord steps between
+  // them are extra (at most max_factor_reuse each), so a chord path is not stopped short.
+  int fresh_its = 0;
+  for (int it = 0; fresh_its < opt.max_iterations; ++it) {
     // ---- assemble; stop at force balance ----
     const double t0 = nowSeconds();
     const SystemValues sv = assembleNewtonSystem(c, d.ws.q_start, js, d.w, d.y);
@@ -160,9 +176,10 @@ NewtonResult solveRound(const StepContext& c, const JointSetup& js, const fem::N
       break;
     }
     // ---- direction and line search ----
-    // A fresh factorization on the round's first iterate (its constraints are new), after
+    // A fresh factorization on the round's first iterate (unless carry_factor), after
     // max_factor_reuse chord steps, and when the last chord step did not halve the residual.
-    bool fresh = it == 0 || reused >= c.solver.max_factor_reuse || sv.resid > 0.5 * last_resid;
+    bool fresh = (it == 0 && !carry_factor) || reused >= c.solver.max_factor_reuse ||
+                 sv.resid > 0.5 * last_resid;
     last_resid = sv.resid;
     double slope = newtonDirection(c, js, it, fresh, rep);
     if (!fresh && !(slope < 0)) {  // the stale factor gave no descent: refactor
@@ -170,6 +187,7 @@ NewtonResult solveRound(const StepContext& c, const JointSetup& js, const fem::N
       slope = newtonDirection(c, js, it, true, rep);
     }
     reused = fresh ? 0 : reused + 1;
+    if (fresh) ++fresh_its;
     const double tl = nowSeconds();
     const LineSearch ls = lineSearch(c, js, opt, sv.phi, slope, rep);
     rep.line_search_s += nowSeconds() - tl;
@@ -181,8 +199,12 @@ NewtonResult solveRound(const StepContext& c, const JointSetup& js, const fem::N
     d.w.swap(d.w_trial);
     d.y.swap(d.y_trial);
     ++res.iterations;
-    // ---- stop on a negligible step ----
+    // ---- stop on a negligible step (a Newton one; after a chord step, refactor instead) ----
     if (ls.alpha * std::max(d.dy.cwiseAbs().maxCoeff(), d.dw.cwiseAbs().maxCoeff()) <= step_tol) {
+      if (!fresh) {
+        reused = c.solver.max_factor_reuse;
+        continue;
+      }
       res.converged = true;
       refreshGradient(c, js);  // the gradient at the final iterate, for the force read-out
       break;

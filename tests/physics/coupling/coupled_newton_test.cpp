@@ -4,6 +4,8 @@
 // down, at a small skin and the motion checks' Newton budget (8 iterations).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "physics/coupling/beetle_walk_fixture.h"
 #include "physics/coupling/coupled_step.h"
 
@@ -33,6 +35,9 @@ TEST(CoupledNewton, FastPathMatchesTheReferenceOnTheWalkingBeetle) {
   const auto ref = walkFor(b, steps, cp::CoupledSolverOptions::reference(), &f_ref);
   const auto fast = walkFor(b, steps, cp::CoupledSolverOptions{}, &f_fast);
   const test::WalkDifference diff = test::compareWalks(ref, fast);
+  std::printf("fast vs reference: root %.3g m, joints %.3g rad, skin %.3g m; factorizations %d "
+              "(reference %d)\n",
+              diff.root_m, diff.joint_rad, diff.skin_m, f_fast, f_ref);
   EXPECT_LT(diff.root_m, 1e-4);
   EXPECT_LT(diff.skin_m, 1e-4);
   EXPECT_LT(diff.joint_rad, 1e-3);
