@@ -41,7 +41,7 @@ physics::fem::NewtonOptions checkNewton() {
 
 /// R of the benchmark: 1 the reference, 2 the reference with a simplicial factor, 3 that with
 /// warm-started contact labels (rejected: another active set, see coupled_data.h), 0 the
-/// defaults (simplicial factor and chord steps on a reused factor).
+/// defaults (supernodal factor and chord steps on a reused factor).
 cp::CoupledSolverOptions solverOptions(int r) {
   if (r == 0) return cp::CoupledSolverOptions{};
   cp::CoupledSolverOptions o = cp::CoupledSolverOptions::reference();

@@ -26,9 +26,11 @@ struct CoupledSolverOptions {
   /// Newton stops when the largest free force residual is at most this fraction of the robot's
   /// weight (skeleton + skin, N), or at NewtonOptions::residual_tolerance_n if larger. (0, 1).
   double force_tolerance_fraction = 1e-5;
-  /// Simplicial CHOLMOD factorization of the skin system (false: supernodal, the reference);
-  /// the same result to round-off (1e-15 m on the walking beetle), 1.8x faster at 1.5k vertices.
-  bool simplicial_factor = true;
+  /// Simplicial CHOLMOD factorization of the skin system (false: supernodal, the reference).
+  /// The same result to round-off (1e-15 m on the walking beetle). Off by default: measured on
+  /// the walking beetle (bench_walk), a simplicial factorization is 17% faster at 1,500 vertices
+  /// but 29% slower at 3,000, and its 19-column solves are 1.4x (1.5k) to 2.6x (3k) slower.
+  bool simplicial_factor = false;
   /// Start each step's contact rounds from the previous step's labels: vertices that ended it
   /// sliding start sliding along their last slip direction with their last normal force
   /// (false: every contact restarts as stick, the reference). Off by default: it saves a
@@ -41,10 +43,13 @@ struct CoupledSolverOptions {
   /// is also made when the residual falls by less than half or the step is not a descent
   /// direction. A later round of the step starts with a chord step on the factor of the
   /// round before when its constraints only add to that factor's (no dof released).
+  /// NewtonOptions::max_iterations then bounds the fresh (Newton) iterations, the chord steps
+  /// between them are extra, and only a negligible Newton step counts as convergence.
   /// 0: a fresh factorization at every iterate (the reference). >= 0.
   int max_factor_reuse = 3;
   /// The reference path: the behaviour before issue 12's speed work (supernodal, a fresh
-  /// factorization at every Newton iterate, every contact restarting as stick).
+  /// factorization at every Newton iterate, every contact restarting as stick); it differs from
+  /// the defaults only in max_factor_reuse.
   static CoupledSolverOptions reference() {
     CoupledSolverOptions o;
     o.simplicial_factor = false;

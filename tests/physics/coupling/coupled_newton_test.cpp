@@ -1,5 +1,5 @@
-// The coupled step's fast path (CoupledSolverOptions defaults: simplicial factor, chord steps
-// on a reused factor) against the reference path (CoupledSolverOptions::reference(): the solver
+// The coupled step's fast path (CoupledSolverOptions defaults: chord steps on a reused
+// factor) against the reference path (CoupledSolverOptions::reference(): the solver
 // before issue 12) on the walking beetle: a servo-driven trot with feet lifting off and touching
 // down, at a small skin and the motion checks' Newton budget (8 iterations).
 #include <gtest/gtest.h>
