@@ -35,8 +35,8 @@ struct SparseCholeskyOptions {
   /// choose between simplicial and supernodal from the flop count (false).
   bool force_supernodal = true;
   /// Force a simplicial (column-by-column, no BLAS) LL^T instead; overrides force_supernodal.
-  /// Faster than supernodal for the coupled step's few-thousand-dof skin matrices (measured in
-  /// tests/bench/bench_walk.cpp), where the supernodes are too small for BLAS to pay off.
+  /// On the walking beetle's skin (tests/bench/bench_walk.cpp) it factorizes 17% faster at
+  /// 1,500 vertices and 29% slower at 3,000, and solves many right-hand sides more slowly.
   bool force_simplicial = false;
 };
 
