@@ -57,7 +57,8 @@ void BM_CoupledStep_beetleWalk_skinbot(benchmark::State& state) {
   cp::CoupledData d(b.model, b.q0);
   const int ramp_steps = static_cast<int>(std::lround(b.ramp_s / b.model.timestep_s));
   int step = 0;
-  for (; step < ramp_steps; ++step) cp::coupledStep(b.model, d, test::walkActuation(b, step), newton, so);
+  for (; step < ramp_steps; ++step)
+    cp::coupledStep(b.model, d, test::walkActuation(b, step), newton, so);
   std::vector<cp::CoupledStepReport> reps;
   for (auto _ : state) {
     const cp::Actuation act = test::walkActuation(b, step++);
@@ -145,7 +146,9 @@ BENCHMARK(BM_CoupledStep_beetleWalk_skinbot)
 BENCHMARK(BM_WalkAccuracy_beetle)
     ->Args({1000, 500, 0})
     ->Args({1000, 500, 2})
-    ->Args({1500, 1000, 0})->Unit(benchmark::kSecond)->Iterations(1);
+    ->Args({1500, 1000, 0})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 
 }  // namespace
 

@@ -24,14 +24,14 @@ struct BeetleWalk {
   design::DesignedRobot design;
   cp::CoupledModel model;
   VecX q0;
-  VecX rest_angles;                  ///< nj (rad)
-  std::vector<double> swing_phase;   ///< per joint: 0 or pi (trot pair), -1 if not a leg joint
-  std::vector<int> kind;             ///< per joint: 0 shoulder, 1 knee, 2 other
-  std::vector<double> lift_sign;     ///< per joint: +1 / -1 (knee bend that raises the ankle)
-  double period_s = 0.4;             ///< gait period (s)
-  double shoulder_amp_rad = 0.25;    ///< shoulder swing amplitude (rad)
-  double knee_amp_rad = 0.35;        ///< knee lift in swing (rad)
-  double ramp_s = 0.1;               ///< amplitude ramp-in (s)
+  VecX rest_angles;                 ///< nj (rad)
+  std::vector<double> swing_phase;  ///< per joint: 0 or pi (trot pair), -1 if not a leg joint
+  std::vector<int> kind;            ///< per joint: 0 shoulder, 1 knee, 2 other
+  std::vector<double> lift_sign;    ///< per joint: +1 / -1 (knee bend that raises the ankle)
+  double period_s = 0.4;            ///< gait period (s)
+  double shoulder_amp_rad = 0.25;   ///< shoulder swing amplitude (rad)
+  double knee_amp_rad = 0.35;       ///< knee lift in swing (rad)
+  double ramp_s = 0.1;              ///< amplitude ramp-in (s)
 };
 
 /// The beetle at `vertices` skin vertices (E override `youngs_pa` if > 0) with its gait.
@@ -41,10 +41,9 @@ inline BeetleWalk makeBeetleWalk(int vertices, double youngs_pa = 0) {
   o.skin_vertices = vertices;
   o.skeletal_line = false;
   o.fabrication = false;
-  b.design = design::designRobot(
-      design::loadRobot(std::filesystem::path(SKINBOT_SOURCE_DIR) / "robots" / "beetle" /
-                        "robot.toml"),
-      o);
+  b.design = design::designRobot(design::loadRobot(std::filesystem::path(SKINBOT_SOURCE_DIR) /
+                                                   "robots" / "beetle" / "robot.toml"),
+                                 o);
   design::CoupledModelOptions mo;
   if (youngs_pa > 0) mo.youngs_modulus_pa = youngs_pa;
   b.model = design::toCoupledModel(b.design, mo);
@@ -62,7 +61,9 @@ inline BeetleWalk makeBeetleWalk(int vertices, double youngs_pa = 0) {
     const bool front = l.leg.find("front") != std::string::npos;
     const bool left = l.leg.find("left") != std::string::npos;
     b.swing_phase[static_cast<size_t>(j)] = (front == left) ? 0.0 : M_PI;
-    b.kind[static_cast<size_t>(j)] = l.joint_kind == "shoulder" ? 0 : l.joint_kind == "knee" ? 1 : 2;
+    b.kind[static_cast<size_t>(j)] = l.joint_kind == "shoulder" ? 0
+                                     : l.joint_kind == "knee"   ? 1
+                                                                : 2;
     if (b.kind[static_cast<size_t>(j)] != 1) continue;
     // The child link of this knee (its origin is the next joint): which bend raises it?
     int child = -1;
@@ -92,8 +93,8 @@ inline VecX walkTargets(const BeetleWalk& b, double t) {
     if (b.kind[static_cast<size_t>(j)] == 0)
       tgt[j] += ramp * b.shoulder_amp_rad * std::sin(a);
     else if (b.kind[static_cast<size_t>(j)] == 1)
-      tgt[j] += ramp * b.lift_sign[static_cast<size_t>(j)] * b.knee_amp_rad *
-                std::max(0.0, std::cos(a));
+      tgt[j] +=
+          ramp * b.lift_sign[static_cast<size_t>(j)] * b.knee_amp_rad * std::max(0.0, std::cos(a));
   }
   return tgt;
 }
@@ -108,9 +109,9 @@ inline cp::Actuation walkActuation(const BeetleWalk& b, int step) {
 
 /// One recorded state of a walk, for comparing two runs.
 struct WalkSample {
-  Vec3 root;   ///< root position (m)
-  VecX joints; ///< joint angles (rad)
-  VecX skin;   ///< skin positions (m)
+  Vec3 root;    ///< root position (m)
+  VecX joints;  ///< joint angles (rad)
+  VecX skin;    ///< skin positions (m)
 };
 
 /// Largest differences between two runs, over every sample.

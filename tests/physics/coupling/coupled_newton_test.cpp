@@ -21,7 +21,8 @@ std::vector<test::WalkSample> walkFor(const test::BeetleWalk& b, int steps,
   std::vector<test::WalkSample> out;
   const int nj = b.model.skeleton.numJoints();
   for (int s = 0; s < steps; ++s) {
-    const cp::CoupledStepReport r = cp::coupledStep(b.model, d, test::walkActuation(b, s), newton, so);
+    const cp::CoupledStepReport r =
+        cp::coupledStep(b.model, d, test::walkActuation(b, s), newton, so);
     if (factorizations) *factorizations += r.factorizations;
     out.push_back({d.q.head<3>(), d.q.tail(nj), d.fem.x});
   }
@@ -35,17 +36,19 @@ TEST(CoupledNewton, FastPathMatchesTheReferenceOnTheWalkingBeetle) {
   const auto ref = walkFor(b, steps, cp::CoupledSolverOptions::reference(), &f_ref);
   const auto fast = walkFor(b, steps, cp::CoupledSolverOptions{}, &f_fast);
   const test::WalkDifference diff = test::compareWalks(ref, fast);
-  std::printf("fast vs reference: root %.3g m, joints %.3g rad, skin %.3g m; factorizations %d "
-              "(reference %d)\n",
-              diff.root_m, diff.joint_rad, diff.skin_m, f_fast, f_ref);
+  std::printf(
+      "fast vs reference: root %.3g m, joints %.3g rad, skin %.3g m; factorizations %d "
+      "(reference %d)\n",
+      diff.root_m, diff.joint_rad, diff.skin_m, f_fast, f_ref);
   EXPECT_LT(diff.root_m, 1e-4);
   EXPECT_LT(diff.skin_m, 1e-4);
   EXPECT_LT(diff.joint_rad, 1e-3);
   // The robot did move: the comparison is not of two standing-still runs.
   double moved = 0;
   for (int v = 0; v < ref.back().skin.size() / 3; ++v)
-    moved = std::max(moved, (ref.back().skin.segment<3>(3 * v) -
-                             b.design.shell.tets.V.row(v).transpose()).norm());
+    moved = std::max(
+        moved,
+        (ref.back().skin.segment<3>(3 * v) - b.design.shell.tets.V.row(v).transpose()).norm());
   EXPECT_GT(moved, 1e-3);
   EXPECT_LE(f_fast, f_ref);
   // Determinism: the fast path run again gives the same states bit for bit.
