@@ -18,6 +18,47 @@ namespace skinbot::physics::coupling {
 /// Contact mode of one candidate vertex.
 enum class ContactMode : char { kFree, kStick, kSlide };
 
+/// How coupledStep solves each round's Newton system (the speed work of issue 12). The defaults
+/// are the fast path; reference() is the behaviour before it (a fresh factorization at every
+/// Newton iterate), kept to measure the fast path's error against (coupled_newton_test,
+/// tests/bench/bench_walk.cpp).
+struct CoupledSolverOptions {
+  /// Newton stops when the largest free force residual is at most this fraction of the robot's
+  /// weight (skeleton + skin, N), or at NewtonOptions::residual_tolerance_n if larger. (0, 1).
+  double force_tolerance_fraction = 1e-5;
+  /// Simplicial CHOLMOD factorization of the skin system (false: supernodal, the reference).
+  /// The same result to round-off (1e-15 m on the walking beetle). Off by default: measured on
+  /// the walking beetle (bench_walk), a simplicial factorization is 17% faster at 1,500 vertices
+  /// but 29% slower at 3,000, and its 19-column solves are 1.4x (1.5k) to 2.6x (3k) slower.
+  bool simplicial_factor = false;
+  /// Start each step's contact rounds from the previous step's labels: vertices that ended it
+  /// sliding start sliding along their last slip direction with their last normal force
+  /// (false: every contact restarts as stick, the reference). Off by default: it saves a
+  /// quarter of the rounds on the walking beetle but lands on another active set, 5 mm of skin
+  /// and 0.01 rad of joint angle from the reference in 0.08 s (noise floor 5e-8 m, 2e-7 rad;
+  /// measured at 500 vertices, coupled_newton_test's case).
+  bool warm_start_contacts = false;
+  /// Newton iterates of a round that may reuse the round's last numeric factorization (a chord
+  /// step, re-solved with the current gradient and coupling) before a fresh one; a fresh one
+  /// is also made when the residual falls by less than half or the step is not a descent
+  /// direction. A later round of the step starts with a chord step on the factor of the
+  /// round before when its constraints only add to that factor's (no dof released).
+  /// NewtonOptions::max_iterations then bounds the fresh (Newton) iterations, the chord steps
+  /// between them are extra, and only a negligible Newton step counts as convergence.
+  /// 0: a fresh factorization at every iterate (the reference). >= 0.
+  int max_factor_reuse = 3;
+  /// The reference path: the behaviour before issue 12's speed work (supernodal, a fresh
+  /// factorization at every Newton iterate, every contact restarting as stick); it differs from
+  /// the defaults only in max_factor_reuse.
+  static CoupledSolverOptions reference() {
+    CoupledSolverOptions o;
+    o.simplicial_factor = false;
+    o.warm_start_contacts = false;
+    o.max_factor_reuse = 0;
+    return o;
+  }
+};
+
 /// What one coupled step did (also kept in CoupledData::last).
 struct CoupledStepReport {
   int step_index = 0;
@@ -43,6 +84,8 @@ struct CoupledStepReport {
   /// pattern's set-up); factorization_s includes re-analyses after a self-collision pattern change.
   double assembly_s = 0, factorization_s = 0, solve_s = 0, skeleton_s = 0, total_s = 0;
   double collision_s = 0;
+  double line_search_s = 0;  ///< merit evaluations of the line searches (s)
+  int factorizations = 0;    ///< numeric factorizations of the skin system in the step
 };
 
 /// How each joint is driven in the current contact round of a step (per joint, nj entries).
@@ -80,6 +123,10 @@ struct CoupledStepWorkspace {
   Eigen::LDLT<MatX> schur;  ///< factorization of Sc
   VecX dyg;                 ///< 3 ng: glue-dof motion Jg dw (m)
   VecX nv_tmp;              ///< nv: product temporary (keeps Eigen's evaluation order)
+  /// nx: constrained_dof when d.factor was last factorized; factor_in_step: that was in this
+  /// step (a later round may reuse it when it frees no dof, CoupledSolverOptions).
+  std::vector<char> factor_constrained;
+  bool factor_in_step = false;
   // ---- commit ----
   VecX q_next;      ///< nq
   VecX v_next;      ///< nv

@@ -3,6 +3,7 @@
 // backtracking (Armijo) line search (coupled_stages.h).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "core/error.h"
@@ -43,15 +44,22 @@ void refreshGradient(const StepContext& c, const JointSetup& js) {
   }
 }
 
-/// The Newton direction (d.dw, d.dy, d.ws.dyg) of the assembled system: one factorization of
-/// Hff, Y = Hff^-1 P and z = Hff^-1 g_F, the skeleton's Schur complement (imposed joints held)
-/// and the skin's back-substitution. Returns the directional derivative of Phi along it.
-double newtonDirection(const StepContext& c, const JointSetup& js, int it, CoupledStepReport& rep) {
+/// The Newton direction (d.dw, d.dy, d.ws.dyg) of the assembled system: a factorization of
+/// Hff (fresh, or with `fresh` false the step's last one: a chord step), Y = Hff^-1 P and
+/// z = Hff^-1 g_F, the skeleton's Schur complement (imposed joints held) and the skin's
+/// back-substitution. Returns the directional derivative of Phi along it.
+double newtonDirection(const StepContext& c, const JointSetup& js, int it, bool fresh,
+                       CoupledStepReport& rep) {
   CoupledData& d = c.d;
   CoupledStepWorkspace& ws = d.ws;
   double t0 = nowSeconds();
-  analyzeIfNeeded(d);
-  d.factor.factorize(d.Hff);
+  if (fresh) {
+    analyzeIfNeeded(d, c.solver.simplicial_factor);
+    d.factor.factorize(d.Hff);
+    ++rep.factorizations;
+    ws.factor_constrained = d.constrained_dof;  // same size: no allocation
+    ws.factor_in_step = true;
+  }
   rep.factorization_s += nowSeconds() - t0;
   t0 = nowSeconds();
   d.factor.solve(d.P, d.Y);    // Y = Hff^-1 B
@@ -79,6 +87,13 @@ double newtonDirection(const StepContext& c, const JointSetup& js, int it, Coupl
     throwNumerical(stepName(rep.step_index) + ": non-finite Newton step at iteration " +
                    std::to_string(it));
   return d.g_w.dot(d.dw) + ws.gF.dot(d.dy) + ws.gG.dot(ws.dyg);
+}
+
+/// True if every dof constrained in `old_set` is constrained in `now` (3 #V flags each).
+bool constraintsContain(const std::vector<char>& now, const std::vector<char>& old_set) {
+  for (size_t i = 0; i < now.size(); ++i)
+    if (old_set[i] && !now[i]) return false;
+  return true;
 }
 
 struct LineSearch {
@@ -134,9 +149,19 @@ NewtonResult solveRound(const StepContext& c, const JointSetup& js, const fem::N
       d.w[c.base + j] = js.target_step_rad[j];
   // Forces balance to 1e-5 of the robot's weight (absolute tolerances stall at round-off).
   const double weight = std::max(1.0, 9.81 * (c.m.skeleton.totalMass() + c.m.skin.total_mass_kg));
-  const double force_tol = std::max(opt.residual_tolerance_n, 1e-5 * weight);
+  const double force_tol =
+      std::max(opt.residual_tolerance_n, c.solver.force_tolerance_fraction * weight);
   const double step_tol = std::max(opt.step_tolerance_m, 1e-9);
-  for (int it = 0; it < opt.max_iterations; ++it) {
+  // A round whose constraints only add to those of the step's current factor (no dof released:
+  // a released dof has an identity row there) starts with a chord step on it.
+  const bool carry_factor = c.solver.max_factor_reuse > 0 && d.ws.factor_in_step &&
+                            constraintsContain(d.constrained_dof, d.ws.factor_constrained);
+  int reused = 0;  // chord steps since the last fresh factorization
+  double last_resid = std::numeric_limits<double>::infinity();
+  // NewtonOptions::max_iterations bounds the fresh (Newton) iterations; the chord steps between
+  // them are extra (at most max_factor_reuse each), so a chord path is not stopped short.
+  int fresh_its = 0;
+  for (int it = 0; fresh_its < opt.max_iterations; ++it) {
     // ---- assemble; stop at force balance ----
     const double t0 = nowSeconds();
     const SystemValues sv = assembleNewtonSystem(c, d.ws.q_start, js, d.w, d.y);
@@ -151,8 +176,21 @@ NewtonResult solveRound(const StepContext& c, const JointSetup& js, const fem::N
       break;
     }
     // ---- direction and line search ----
-    const double slope = newtonDirection(c, js, it, rep);
+    // A fresh factorization on the round's first iterate (unless carry_factor), after
+    // max_factor_reuse chord steps, and when the last chord step did not halve the residual.
+    bool fresh = (it == 0 && !carry_factor) || reused >= c.solver.max_factor_reuse ||
+                 sv.resid > 0.5 * last_resid;
+    last_resid = sv.resid;
+    double slope = newtonDirection(c, js, it, fresh, rep);
+    if (!fresh && !(slope < 0)) {  // the stale factor gave no descent: refactor
+      fresh = true;
+      slope = newtonDirection(c, js, it, true, rep);
+    }
+    reused = fresh ? 0 : reused + 1;
+    if (fresh) ++fresh_its;
+    const double tl = nowSeconds();
     const LineSearch ls = lineSearch(c, js, opt, sv.phi, slope, rep);
+    rep.line_search_s += nowSeconds() - tl;
     if (it >= 25)  // a slow solve: say why (only then is the message built)
       log::debug(stepName(rep.step_index) + ": Newton iteration " + std::to_string(it) +
                  " residual " + std::to_string(sv.resid) + " alpha " + std::to_string(ls.alpha) +
@@ -161,8 +199,12 @@ NewtonResult solveRound(const StepContext& c, const JointSetup& js, const fem::N
     d.w.swap(d.w_trial);
     d.y.swap(d.y_trial);
     ++res.iterations;
-    // ---- stop on a negligible step ----
+    // ---- stop on a negligible step (a Newton one; after a chord step, refactor instead) ----
     if (ls.alpha * std::max(d.dy.cwiseAbs().maxCoeff(), d.dw.cwiseAbs().maxCoeff()) <= step_tol) {
+      if (!fresh) {
+        reused = c.solver.max_factor_reuse;
+        continue;
+      }
       res.converged = true;
       refreshGradient(c, js);  // the gradient at the final iterate, for the force read-out
       break;

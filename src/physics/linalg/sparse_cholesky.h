@@ -34,6 +34,10 @@ struct SparseCholeskyOptions {
   /// Force a supernodal factorization (true, default: fastest for 3D meshes) or let CHOLMOD
   /// choose between simplicial and supernodal from the flop count (false).
   bool force_supernodal = true;
+  /// Force a simplicial (column-by-column, no BLAS) LL^T instead; overrides force_supernodal.
+  /// On the walking beetle's skin (tests/bench/bench_walk.cpp) it factorizes 17% faster at
+  /// 1,500 vertices and 29% slower at 3,000, and solves many right-hand sides more slowly.
+  bool force_simplicial = false;
 };
 
 /// Sparse symmetric positive definite factorization A = L L^T (with a fill-reducing permutation).
