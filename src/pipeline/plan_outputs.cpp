@@ -7,6 +7,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "pipeline/step_recorder.h"
+
 namespace skinbot::pipeline {
 using nlohmann::json;
 
@@ -95,14 +97,6 @@ json bindingJson(const motion::FeasibilityVerdict& v) {
   return out;
 }
 
-namespace {
-double medianOf(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
-}  // namespace
 
 json frameByFrameSummary(const motion::AlternationResult& alt) {
   std::vector<double> frame, asm_s, fac, sol, qp, step;
@@ -125,12 +119,12 @@ json frameByFrameSummary(const motion::AlternationResult& alt) {
     j["per_frame_optimization_s"] = nullptr;
     j["per_frame_breakdown_s"] = nullptr;
   } else {
-    j["per_frame_optimization_s"] = r4(medianOf(frame));
-    j["per_frame_breakdown_s"] = {{"assembly", r4(medianOf(asm_s))},
-                                  {"factorization", r4(medianOf(fac))},
-                                  {"condensation_solves", r4(medianOf(sol))},
-                                  {"qp_rounds", r4(medianOf(qp))},
-                                  {"coupled_step", r4(medianOf(step))}};
+    j["per_frame_optimization_s"] = r4(median(frame));
+    j["per_frame_breakdown_s"] = {{"assembly", r4(median(asm_s))},
+                                  {"factorization", r4(median(fac))},
+                                  {"condensation_solves", r4(median(sol))},
+                                  {"qp_rounds", r4(median(qp))},
+                                  {"coupled_step", r4(median(step))}};
   }
   j["frame_qp_rounds_max"] = rounds_max;
   j["frame_frames"] = frames;
