@@ -80,14 +80,22 @@ int main(int argc, char** argv) {
 
   pipeline::ImgdiffArgs diff;
   auto* diff_cmd = app.add_subcommand(
-      "imgdiff", "compare two images: exit 0 within tolerance, 1 outside, 2 on error");
-  diff_cmd->add_option("expected", diff.expected, "expected (golden) image")->required();
-  diff_cmd->add_option("actual", diff.actual, "actual image")->required();
-  diff_cmd->add_option(
-      "--tolerance", diff.tolerance,
-      "e.g. 0.001 (fraction of pixels), 0.5%, ssim:0.995, px:0.001,ssim:0.99,threshold:0.1");
+      "imgdiff",
+      "compare two images, or two directories of images matched by relative path: exit 0 "
+      "within tolerance, 1 a difference (or a missing or extra image), 2 on error");
+  diff_cmd->add_option("expected", diff.expected, "expected (golden) image or directory")
+      ->required();
+  diff_cmd->add_option("actual", diff.actual, "actual image or directory")->required();
+  diff_cmd->add_option("--tolerance", diff.tolerance,
+                       "e.g. 0.001 (fraction of pixels), 0.5%, ssim:0.995, blob:5, "
+                       "px:0.001,ssim:0.99,threshold:0.1,blob:off; directories: per-file "
+                       "tolerances in EXPECTED/imgdiff_tolerance.txt");
   diff_cmd->add_option("--out", diff.out_dir,
-                       "write expected/actual/diff PNGs and index.html here on failure");
+                       "files: write expected/actual/diff PNGs and index.html here on failure; "
+                       "directories: write the HTML triage page here");
+  diff_cmd->add_flag("--update", diff.update,
+                     "directories: copy ACTUAL's new or changed images into EXPECTED (refresh "
+                     "the goldens) instead of comparing");
 
   try {
     app.parse(argc, argv);

@@ -65,6 +65,7 @@ int urdfCommand(const UrdfArgs& args);
 
 struct ImgdiffArgs {
   std::string expected, actual, tolerance, out_dir;
+  bool update = false;  ///< directory mode: copy ACTUAL's changed or new images into EXPECTED
 };
 int imgdiffCommand(const ImgdiffArgs& args);
 

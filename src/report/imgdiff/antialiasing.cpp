@@ -10,6 +10,9 @@ constexpr double kY[3] = {0.29889531, 0.58662247, 0.11448223};
 constexpr double kI[3] = {0.59597799, -0.27417610, -0.32180189};
 constexpr double kQ[3] = {0.21147017, -0.52261711, 0.31114694};
 
+// Luma levels by which a blend in the other image may fall outside the two sides' range.
+constexpr double kBlendSlack = 2.0;
+
 bool sameColour(const std::uint8_t* a, const std::uint8_t* b) { return std::memcmp(a, b, 3) == 0; }
 
 // Number of the (up to 8) neighbours of (x, y) whose colour equals that of (x, y).
@@ -29,6 +32,13 @@ int identicalNeighbours(const Image& image, int x, int y) {
 // (x, y) sits inside a flat region of `image`: at least 3 neighbours share its colour.
 bool insideFlatRegion(const Image& image, int x, int y) {
   return identicalNeighbours(image, x, y) >= 3;
+}
+
+// (x, y) is a side of an edge that exists in both images: flat in each and of one colour in
+// both (a region that changed colour, e.g. a new mark, is no edge of the old picture).
+bool unchangedFlatSide(const Image& image, const Image& other, int x, int y) {
+  return sameColour(image.at(x, y), other.at(x, y)) && insideFlatRegion(image, x, y) &&
+         insideFlatRegion(other, x, y);
 }
 
 }  // namespace
@@ -72,11 +82,15 @@ bool isAntialiasedPixel(const Image& image, const Image& other, int x, int y) {
   }
   // An anti-aliased pixel blends two sides, so it needs a darker and a brighter neighbour.
   if (dark_x < 0 || bright_x < 0) return false;
-  // The edge exists in both images when one of its sides is a flat region in both.
-  const bool dark_side_flat =
-      insideFlatRegion(image, dark_x, dark_y) && insideFlatRegion(other, dark_x, dark_y);
-  if (dark_side_flat) return true;
-  return insideFlatRegion(image, bright_x, bright_y) && insideFlatRegion(other, bright_x, bright_y);
+  // A coverage change keeps the pixel a blend of the same two sides: in `other` its luma
+  // still lies between them (a new mark's colour usually does not).
+  const double other_luma = yiqLuma(other.at(x, y));
+  if (other_luma < centre_luma + darkest - kBlendSlack ||
+      other_luma > centre_luma + brightest + kBlendSlack)
+    return false;
+  // The edge exists in both images when one of its sides is the same flat region in both.
+  return unchangedFlatSide(image, other, dark_x, dark_y) ||
+         unchangedFlatSide(image, other, bright_x, bright_y);
 }
 
 }  // namespace skinbot::report

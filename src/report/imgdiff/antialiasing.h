@@ -19,10 +19,15 @@ double yiqDistance(const std::uint8_t* a, const std::uint8_t* b);
 ///  - at most 2 of its (up to 8) neighbours have exactly its colour (it is not inside a
 ///    flat region),
 ///  - it has both a strictly darker and a strictly brighter neighbour (by luma), i.e. it
-///    lies on a slope between two regions, and
-///  - its darkest or its brightest neighbour sits inside a flat region (at least 3 of
-///    that neighbour's own neighbours share its exact colour) in BOTH images, so the
-///    edge it belongs to exists in both and only the coverage of this pixel changed.
+///    lies on a slope between two regions,
+///  - its luma in `other` lies between the lumas of those darkest and brightest
+///    neighbours (2 levels of slack): still a blend of the same two sides, and
+///  - its darkest or its brightest neighbour has the same colour in both images and sits
+///    inside a flat region (at least 3 of that neighbour's own neighbours share its exact
+///    colour) in BOTH images, so the edge it belongs to exists in both and only the
+///    coverage of this pixel changed. (Stricter than pixelmatch, which does not ask for the
+///    same colour: there, a pixel next to a new solid mark over a flat background counted
+///    as anti-aliasing and the mark's border was lost.)
 /// Preconditions: 0 <= x < width, 0 <= y < height, `other` has the same size.
 bool isAntialiasedPixel(const Image& image, const Image& other, int x, int y);
 

@@ -14,6 +14,8 @@ namespace {
 constexpr double kMaxYiqDistance = 35215.0;  // black vs white
 constexpr std::uint8_t kRed[3] = {255, 0, 0};
 constexpr std::uint8_t kYellow[3] = {255, 255, 0};
+constexpr std::uint8_t kMagenta[3] = {255, 0, 255};
+constexpr size_t kBlobsInSummary = 5;
 
 void checkImage(const Image& image, const char* which) {
   if (image.empty())
@@ -56,7 +58,26 @@ std::string formatPsnr(double psnr) {
 
 std::string formatPercent(double fraction) { return formatDouble("%.4g", 100.0 * fraction) + "%"; }
 
+// A 1-px rectangle outline from (x0, y0) to (x1, y1) inclusive, clipped to the image.
+void drawFrame(Image& img, int x0, int y0, int x1, int y1, const std::uint8_t* colour) {
+  const auto put = [&](int x, int y) {
+    if (x >= 0 && y >= 0 && x < img.width && y < img.height) writeColour(colour, img.at(x, y));
+  };
+  for (int x = x0; x <= x1; ++x) put(x, y0), put(x, y1);
+  for (int y = y0; y <= y1; ++y) put(x0, y), put(x1, y);
+}
+
+std::string range(int lo, int hi) {
+  return lo == hi ? std::to_string(lo) : std::to_string(lo) + "-" + std::to_string(hi);
+}
+
 }  // namespace
+
+std::string DiffResult::blobText(size_t i) const {
+  const DiffBlob& b = blobs.at(i);
+  return std::to_string(b.width()) + "x" + std::to_string(b.height()) + " px, " +
+         std::to_string(b.pixels) + " px at x " + range(b.x0, b.x1) + ", y " + range(b.y0, b.y1);
+}
 
 std::string DiffResult::summary() const {
   if (size_mismatch)
@@ -71,6 +92,15 @@ std::string DiffResult::summary() const {
     metrics += ", " + std::to_string(antialiased_pixels) + " anti-aliased px ignored";
   if (within_tolerance) return "within tolerance (" + metrics + ")";
   std::string why;
+  if (!blobs.empty()) {
+    const std::string k = std::to_string(options.blob_erosion);
+    why += "; " + std::to_string(blobs.size()) + (blobs.size() == 1 ? " blob (" : " blobs (") + k +
+           "x" + k + " erosion): ";
+    for (size_t i = 0; i < blobs.size() && i < kBlobsInSummary; ++i)
+      why += (i ? "; " : "") + blobText(i);
+    if (blobs.size() > kBlobsInSummary)
+      why += "; +" + std::to_string(blobs.size() - kBlobsInSummary) + " more";
+  }
   if (differing_fraction > options.max_diff_fraction)
     why += "; pixels over limit " + formatPercent(options.max_diff_fraction);
   if (ssim < options.min_ssim)
@@ -84,6 +114,9 @@ DiffResult compareImages(const Image& expected, const Image& actual, const DiffO
   checkRange(options.threshold, 0.0, 1.0, "threshold");
   checkRange(options.max_diff_fraction, 0.0, 1.0, "max_diff_fraction");
   checkRange(options.min_ssim, -1.0, 1.0, "min_ssim");
+  if (options.blob_erosion < 0 || (options.blob_erosion > 0 && options.blob_erosion % 2 == 0))
+    throwBadInput("compareImages: option blob_erosion = " + std::to_string(options.blob_erosion) +
+                  " must be 0 (off) or odd and >= 1");
 
   DiffResult r;
   r.options = options;
@@ -111,6 +144,7 @@ DiffResult compareImages(const Image& expected, const Image& actual, const DiffO
   }
 
   const double max_distance = kMaxYiqDistance * options.threshold * options.threshold;
+  std::vector<std::uint8_t> mask(n_pixels, 0);  // differing pixels (red), for the blobs
   for (int y = 0; y < expected.height; ++y) {
     for (int x = 0; x < expected.width; ++x) {
       const std::uint8_t* e = expected.at(x, y);
@@ -126,14 +160,20 @@ DiffResult compareImages(const Image& expected, const Image& actual, const DiffO
       } else {
         writeColour(kRed, out);
         ++r.differing_pixels;
+        mask[static_cast<size_t>(y) * expected.width + x] = 1;
       }
     }
   }
   r.differing_fraction = double(r.differing_pixels) / double(n_pixels);
+  if (options.blob_erosion > 0 && r.differing_pixels > 0) {
+    r.blobs = findBlobs(mask, expected.width, expected.height, options.blob_erosion);
+    for (const DiffBlob& b : r.blobs)
+      drawFrame(r.diff_image, b.x0 - 2, b.y0 - 2, b.x1 + 2, b.y1 + 2, kMagenta);
+  }
   r.ssim = meanSsimLuma(expected, actual);
   r.psnr_db = psnrDb(expected, actual);
-  r.within_tolerance =
-      r.differing_fraction <= options.max_diff_fraction && r.ssim >= options.min_ssim;
+  r.within_tolerance = r.blobs.empty() && r.differing_fraction <= options.max_diff_fraction &&
+                       r.ssim >= options.min_ssim;
   return r;
 }
 

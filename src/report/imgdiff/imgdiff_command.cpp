@@ -12,33 +12,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string htmlEscape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 std::string fmt(const char* format, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, format, v);
@@ -76,6 +49,15 @@ std::string indexHtml(const DiffResult& r, const std::string& expected_label,
     row("differing pixels", std::to_string(r.differing_pixels) + " (" +
                                 fmt("%.4g", 100.0 * r.differing_fraction) + " %; limit " +
                                 fmt("%.4g", 100.0 * r.options.max_diff_fraction) + " %)");
+    if (r.options.blob_erosion > 0) {
+      const std::string k = std::to_string(r.options.blob_erosion);
+      std::string blobs = r.blobs.empty() ? std::string("none") : std::string();
+      for (size_t i = 0; i < r.blobs.size(); ++i)
+        blobs += (i ? "<br>" : "") + htmlEscape(r.blobText(i));
+      row("blobs (survive " + k + "&times;" + k + " erosion)", blobs);
+    } else {
+      row("blobs", "criterion off");
+    }
     row("anti-aliased pixels (ignored)",
         r.options.detect_antialiasing ? std::to_string(r.antialiased_pixels) : "detection off");
     row("SSIM (luma)",
@@ -93,7 +75,7 @@ std::string indexHtml(const DiffResult& r, const std::string& expected_label,
   figure("expected.png", "expected");
   figure("actual.png", "actual");
   if (!r.diff_image.empty())
-    figure("diff.png", "diff (red: differs, yellow: anti-aliasing, grey: unchanged)");
+    figure("diff.png", "diff (red: differs, yellow: anti-aliasing, magenta frame: blob, grey: unchanged)");
   else
     h += "<p>No diff image: the sizes differ.</p>\n";
   h += "</div>\n</body>\n</html>\n";
@@ -101,6 +83,33 @@ std::string indexHtml(const DiffResult& r, const std::string& expected_label,
 }
 
 }  // namespace
+
+std::string htmlEscape(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (const char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
 
 void writeDiffArtefacts(const fs::path& out_dir, const Image& expected, const Image& actual,
                         const DiffResult& result, const std::string& expected_label,

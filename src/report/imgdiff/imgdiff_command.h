@@ -17,6 +17,9 @@ enum class ArtefactPolicy {
   kAlways,     ///< after every successful comparison
 };
 
+/// `s` with & < > " ' replaced by HTML character references (for text and attribute values).
+std::string htmlEscape(const std::string& s);
+
 /// Writes the diff report into `out_dir` (created if needed), each file atomically:
 ///   expected.png, actual.png  the inputs as 8-bit RGB PNG,
 ///   diff.png                  result.diff_image (skipped when empty, i.e. size mismatch),

@@ -13,7 +13,8 @@ namespace {
 
 constexpr const char* kSyntax =
     "expected a fraction like \"0.001\", a percentage like \"0.5%\", or comma-separated "
-    "items from px:<fraction|percent>, ssim:<-1..1|off>, threshold:<0..1>, aa:<on|off>";
+    "items from px:<fraction|percent>, ssim:<-1..1|off>, threshold:<0..1>, aa:<on|off>, "
+    "blob:<odd erosion size 1..99|off>";
 
 std::string_view trim(std::string_view s) {
   const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
@@ -108,6 +109,15 @@ DiffOptions parseTolerance(const std::string& spec, const DiffOptions& base) {
           value == "off" ? -1.0 : parseRanged(spec, item, value, -1.0, 1.0, "SSIM", "[-1, 1]");
     } else if (key == "threshold") {
       o.threshold = parseRanged(spec, item, value, 0.0, 1.0, "threshold", "[0, 1]");
+    } else if (key == "blob") {
+      if (value == "off") {
+        o.blob_erosion = 0;
+      } else {
+        const double k = parseRanged(spec, item, value, 1.0, 99.0, "blob erosion", "[1, 99]");
+        if (k != std::floor(k) || static_cast<int>(k) % 2 == 0)
+          fail(spec, item, "blob erosion " + std::string(value) + " is not an odd whole number");
+        o.blob_erosion = static_cast<int>(k);
+      }
     } else if (key == "aa") {
       o.detect_antialiasing = parseSwitch(spec, item, value);
     } else {

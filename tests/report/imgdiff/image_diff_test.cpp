@@ -198,7 +198,10 @@ TEST(ImageDiff, OnePixelShiftOfAntialiasedEdgeIsClassifiedAsAntialiasing) {
   const DiffResult raw = compareImages(a, b, no_aa);
   ASSERT_GT(raw.differing_pixels, 100u) << "the shift must change pixels above the threshold";
   EXPECT_EQ(raw.antialiased_pixels, 0u);
-  EXPECT_FALSE(raw.within_tolerance);
+  // Even without the detector the changed ring is 1 px wide: no blob survives the erosion.
+  EXPECT_TRUE(raw.blobs.empty()) << raw.summary();
+  no_aa.blob_erosion = 1;
+  EXPECT_FALSE(compareImages(a, b, no_aa).within_tolerance);
 
   const DiffResult r = compareImages(a, b);
   EXPECT_EQ(r.differing_pixels + r.antialiased_pixels, raw.differing_pixels);
@@ -207,12 +210,13 @@ TEST(ImageDiff, OnePixelShiftOfAntialiasedEdgeIsClassifiedAsAntialiasing) {
   EXPECT_EQ(countColour(r.diff_image, 255, 0, 0), 0u);
   std::printf("[ metrics  ] 1-px shift: %s; without AA detection: %zu px\n", r.summary().c_str(),
               raw.differing_pixels);
-  // The pixel criterion passes. SSIM knows nothing about anti-aliasing and drops well
-  // below 0.99 for a shifted edge, so the default verdict is decided by min_ssim.
-  DiffOptions pixels_only;
-  pixels_only.min_ssim = -1;
-  EXPECT_TRUE(compareImages(a, b, pixels_only).within_tolerance);
+  // The default passes. SSIM knows nothing about anti-aliasing and drops well below 0.99
+  // for a shifted edge, which is why the SSIM criterion is off by default.
+  EXPECT_TRUE(r.within_tolerance) << r.summary();
   EXPECT_LT(r.ssim, 0.99);
+  DiffOptions with_ssim;
+  with_ssim.min_ssim = 0.99;
+  EXPECT_FALSE(compareImages(a, b, with_ssim).within_tolerance);
 }
 
 TEST(ImageDiff, ShiftOfPixelAlignedAntialiasedEdgeIsMostlyAntialiasing) {
@@ -237,18 +241,32 @@ TEST(ImageDiff, ShiftOfPixelAlignedAntialiasedEdgeIsMostlyAntialiasing) {
     }
 }
 
-TEST(ImageDiff, ShiftOfSharpEdgeIsNotAntialiasing) {
-  // A hard-edged square moved by 1 px has no blended pixels: the change is real.
-  Image a(64, 64, 245), b(64, 64, 245);
-  for (int y = 20; y < 40; ++y)
-    for (int x = 20; x < 40; ++x) {
-      std::memset(a.at(x, y), 20, 3);
-      std::memset(b.at(x + 1, y), 20, 3);
-    }
+TEST(ImageDiff, ShiftOfSharpEdgeIsNotAntialiasingButOnlyAWideShiftIsABlob) {
+  // A hard-edged square moved by 1 px has no blended pixels: every changed pixel counts, but
+  // the changed columns are 1 px wide, so no blob survives the 3 x 3 erosion and the 0.98 %
+  // of changed pixels is under the 5 % net. Moved by 3 px, the 3-px-wide strips are blobs.
+  const auto squares = [](int shift) {
+    std::pair<Image, Image> ab{Image(64, 64, 245), Image(64, 64, 245)};
+    for (int y = 20; y < 40; ++y)
+      for (int x = 20; x < 40; ++x) {
+        std::memset(ab.first.at(x, y), 20, 3);
+        std::memset(ab.second.at(x + shift, y), 20, 3);
+      }
+    return ab;
+  };
+  const auto [a, b] = squares(1);
   const DiffResult r = compareImages(a, b);
   EXPECT_EQ(r.antialiased_pixels, 0u);
   EXPECT_EQ(r.differing_pixels, 40u);  // one column appears, one disappears
-  EXPECT_FALSE(r.within_tolerance);
+  EXPECT_TRUE(r.blobs.empty());
+  EXPECT_TRUE(r.within_tolerance) << r.summary();
+  const auto [a3, b3] = squares(3);
+  const DiffResult r3 = compareImages(a3, b3);
+  EXPECT_EQ(r3.differing_pixels, 120u);
+  ASSERT_EQ(r3.blobs.size(), 2u) << r3.summary();
+  EXPECT_EQ(r3.blobs[0].width(), 3);
+  EXPECT_EQ(r3.blobs[0].height(), 20);
+  EXPECT_FALSE(r3.within_tolerance);
 }
 
 TEST(ImageDiff, AntialiasingDetectorNeedsSlopeBetweenFlatRegions) {
@@ -389,12 +407,15 @@ TEST(ImageDiff, ThresholdAndFractionGovernTheVerdict) {
   // (threshold 0.1) but > 35215 * 0.05^2 = 88 (threshold 0.05).
   Image a(32, 32, 100), b(32, 32, 120);
   DiffOptions o;
-  o.min_ssim = -1;
   EXPECT_EQ(compareImages(a, b, o).differing_pixels, 0u);
+  EXPECT_TRUE(compareImages(a, b, o).within_tolerance);
   o.threshold = 0.05;
   EXPECT_EQ(compareImages(a, b, o).differing_pixels, 32u * 32u);
   EXPECT_FALSE(compareImages(a, b, o).within_tolerance);
+  EXPECT_EQ(compareImages(a, b, o).blobs.size(), 1u);  // the whole image is one blob
   o.max_diff_fraction = 1.0;
+  EXPECT_FALSE(compareImages(a, b, o).within_tolerance);
+  o.blob_erosion = 0;
   EXPECT_TRUE(compareImages(a, b, o).within_tolerance);
   // SSIM criterion alone can reject: min_ssim above what this pair reaches.
   o.min_ssim = 1.0;

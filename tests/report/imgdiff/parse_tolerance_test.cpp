@@ -50,6 +50,10 @@ TEST(ParseTolerance, KeyedItems) {
   EXPECT_DOUBLE_EQ(parseTolerance("px:0.25%").max_diff_fraction, 0.0025);
   EXPECT_EQ(parseTolerance("ssim:off").min_ssim, -1.0);
   EXPECT_TRUE(parseTolerance("aa:on").detect_antialiasing);
+  EXPECT_EQ(DiffOptions{}.blob_erosion, 3);
+  EXPECT_EQ(parseTolerance("blob:5").blob_erosion, 5);
+  EXPECT_EQ(parseTolerance("blob:1,px:2%").blob_erosion, 1);
+  EXPECT_EQ(parseTolerance("blob:off").blob_erosion, 0);
 }
 
 TEST(ParseTolerance, StartsFromTheGivenBase) {
@@ -81,6 +85,11 @@ TEST(ParseTolerance, BadStringsNameTheProblem) {
   EXPECT_NE(errorOf("aa:maybe").find("not on/off"), std::string::npos);
   EXPECT_NE(errorOf("ssim:").find("\"\" is not a number"), std::string::npos);
   EXPECT_NE(errorOf("px:++1").find("is not a number"), std::string::npos);
+  EXPECT_NE(errorOf("blob:4").find("blob erosion 4 is not an odd whole number"),
+            std::string::npos);
+  EXPECT_NE(errorOf("blob:2.5").find("not an odd whole number"), std::string::npos);
+  EXPECT_NE(errorOf("blob:0").find("blob erosion 0 is outside [1, 99]"), std::string::npos);
+  EXPECT_NE(errorOf("blob:x").find("\"x\" is not a number"), std::string::npos);
   // Every message quotes the whole specification and the accepted syntax.
   const std::string m = errorOf("px:0.1,ssim:zz");
   EXPECT_NE(m.find("tolerance \"px:0.1,ssim:zz\""), std::string::npos) << m;
