@@ -318,7 +318,8 @@ int planCommand(const PlanArgs& args) {
     summary["gl_renderer"] =
         writeSimulationVideo(out / "video" / "plan_simulation.mp4", rec,
                              sr.design.shell.outer_faces, stressRangePa(rec),
-                             9.81 * summary["weight_kg"].get<double>(), sc.output);
+                             9.81 * summary["weight_kg"].get<double>(), sc.output,
+                             robot.title + ": planned motion simulated, skin stress");
   }
   if (sc.output.report) {
     ScopedStage st(times, "report");

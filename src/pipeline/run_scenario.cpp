@@ -31,6 +31,7 @@
 #include "report/image.h"
 #include "report/pdf/pdf_writer.h"
 #include "report/render/renderer.h"
+#include "report/video/panel_label.h"
 #include "report/video/video_writer.h"
 #include "scenes/design_scenes.h"
 
@@ -208,7 +209,10 @@ int runCommand(const RunArgs& args) {
     writer.open(out / rel, sc.output.width_px, sc.output.height_px, sc.output.fps);
     for (int f = 0; f < frames; ++f) {
       const double angle = 2.0 * std::numbers::pi * f / frames;
-      writer.addFrame(renderer->render(scene, orbitCamera(base, angle)));
+      report::Image frame = renderer->render(scene, orbitCamera(base, angle));
+      report::video::labelPanel(&frame, robot.title + ": designed robot, turntable",
+                                f / sc.output.fps);
+      writer.addFrame(frame);
     }
     writer.close();
     outputs["video"] = rel.string();

@@ -203,7 +203,8 @@ int simulateCommand(const SimulateArgs& args) {
     ScopedStage st(times, "video");
     summary["gl_renderer"] = writeSimulationVideo(out / "video" / "simulation.mp4", rec,
                                                   sr.design.shell.outer_faces, stress_hi,
-                                                  weight_n, sc.output);
+                                                  weight_n, sc.output,
+                                                  sr.design.robot.title + ": simulation, skin stress");
   }
   if (sc.output.report && !rec.t_s.empty()) {
     ScopedStage st(times, "report");

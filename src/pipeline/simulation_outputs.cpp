@@ -12,6 +12,7 @@
 #include "report/pdf/pdf_writer.h"
 #include "report/plot/line_plot.h"
 #include "report/render/renderer.h"
+#include "report/video/panel_label.h"
 #include "report/video/video_writer.h"
 
 namespace skinbot::pipeline {
@@ -40,7 +41,7 @@ void writeSkinPositions(const fs::path& file, const SimulationRecord& rec, int s
 
 std::string writeSimulationVideo(const fs::path& file, const SimulationRecord& rec,
                                  const MatX3i& faces, double stress_hi, double weight_n,
-                                 const OutputWish& output) {
+                                 const OutputWish& output, const std::string& title) {
   report::render::RenderOptions ro;
   ro.width = output.width_px;
   ro.height = output.height_px;
@@ -55,7 +56,9 @@ std::string writeSimulationVideo(const fs::path& file, const SimulationRecord& r
       cam = report::render::cameraPreset(report::render::CameraPreset::kPerspective,
                                          report::render::sceneBounds(scene),
                                          static_cast<double>(ro.width) / ro.height);
-    writer.addFrame(renderer.render(scene, *cam));
+    report::Image frame = renderer.render(scene, *cam);
+    report::video::labelPanel(&frame, title, f.t_s);
+    writer.addFrame(frame);
   }
   writer.close();
   return renderer.glRenderer();

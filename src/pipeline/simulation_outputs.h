@@ -20,10 +20,11 @@ void writeSkinPositions(const std::filesystem::path& file, const SimulationRecor
                         int skin_vertices);
 
 /// The MP4 of the snapshots (outer faces `faces`) at the output wish's size and rate, stress
-/// on [0, stress_max_pa]; the camera is fixed by the first frame. Returns the GL renderer name.
+/// on [0, stress_max_pa]; the camera is fixed by the first frame. Every frame carries `title`
+/// and its time (report/video/panel_label.h). Returns the GL renderer name.
 std::string writeSimulationVideo(const std::filesystem::path& file, const SimulationRecord& rec,
                                  const MatX3i& faces, double stress_max_pa, double weight_n,
-                                 const OutputWish& output);
+                                 const OutputWish& output, const std::string& title);
 
 /// report.pdf from report_templates/simulation_report.mustache: the summary's figures (to
 /// four significant digits), torque curves with the motor limits, ground force against the

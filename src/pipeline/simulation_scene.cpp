@@ -58,6 +58,8 @@ rr::Scene simulationScene(const FrameSnapshot& f, const MatX3i& faces, double st
     scene.points.push_back(s);
   }
   scene.color_bar.enabled = true;
+  scene.color_bar.quantity = "skin von Mises stress";
+  scene.color_bar.unit = "Pa";
   const Vec3 lo = f.outer.colwise().minCoeff().transpose(),
              hi = f.outer.colwise().maxCoeff().transpose();
   scene.ground.center_m = Vec2(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()));

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "report/render/color_bar_labels.h"
 #include "report/render/render_frame.h"
 #include "report/render/render_geometry.h"
 #include "report/render/render_gl.h"
@@ -306,6 +307,7 @@ Image Renderer::Impl::render(const Scene& scene, const Camera& camera) {
   glBindFramebuffer(GL_FRAMEBUFFER, backend->defaultFramebuffer());
   gl::checkError("render");
   Image image = backend->readPixels();
+  if (const auto legend = colorBarLegend(scene, w, h)) drawColorBarLabels(&image, *legend);
   scene_ = nullptr;
   fg_ = nullptr;
   evictCache();

@@ -36,6 +36,8 @@ std::optional<ColorBarLegend> colorBarLegend(const Scene& scene, int width, int 
   legend.color_map = bar.color_map;
   legend.min = bar.min;
   legend.max = bar.max;
+  legend.quantity = bar.quantity;
+  legend.unit = bar.unit;
   if (bar.range_from_mesh) {
     for (const SceneMesh& m : scene.meshes) {
       if (m.vertex_scalar.size() == 0) continue;

@@ -4,6 +4,7 @@
 /// Colours are sRGB components in [0, 1]; opacity is in [0, 1] (1 = opaque).
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/types.h"
@@ -93,15 +94,21 @@ struct Arrow {
   double opacity = 1.0;
 };
 
-/// A vertical colour gradient strip drawn in screen space (no text). The pixel rectangle is
-/// given as fractions of the image size, measured from the top-left corner.
+/// A vertical colour gradient strip drawn in screen space, with tick marks and numbers to its
+/// left and the caption "quantity (unit)" above it (render/color_bar_labels.h). The pixel
+/// rectangle is given as fractions of the image size, measured from the top-left corner.
 struct ColorBar {
   bool enabled = false;
   /// true: take map and range from the first scene mesh that has vertex_scalar (if any).
   bool range_from_mesh = true;
   ColorMap color_map = ColorMap::kViridis;
-  double min = 0.0;  ///< value at the bottom of the strip
-  double max = 1.0;  ///< value at the top of the strip
+  double min = 0.0;  ///< value at the bottom of the strip (in `unit`)
+  double max = 1.0;  ///< value at the top of the strip (in `unit`)
+  /// What the colours show, e.g. "von Mises stress" (ASCII reads best: the font is ASCII).
+  std::string quantity;
+  /// SI unit of min/max, e.g. "Pa"; the labels take one SI prefix for the range ("kPa"), as
+  /// formatQuantity writes it. "" for a dimensionless quantity (plain numbers).
+  std::string unit;
   double x_frac = 0.935, y_frac = 0.15, width_frac = 0.018, height_frac = 0.70;
 };
 
@@ -124,6 +131,8 @@ struct ColorBarLegend {
   ColorMap color_map = ColorMap::kViridis;
   double min = 0.0;  ///< value at the bottom edge
   double max = 1.0;  ///< value at the top edge
+  std::string quantity;  ///< ColorBar::quantity
+  std::string unit;      ///< ColorBar::unit
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
 

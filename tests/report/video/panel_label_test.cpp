@@ -1,0 +1,42 @@
+// labelPanel: the title at the top-left, the time at the top-right, the rest untouched.
+#include "report/video/panel_label.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+
+using namespace skinbot;
+using namespace skinbot::report;
+
+namespace {
+
+int darkIn(const Image& img, int x0, int y0, int x1, int y1) {
+  int n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) n += img.at(x, y)[1] < 128;
+  return n;
+}
+
+}  // namespace
+
+TEST(PanelLabel, TimeText) {
+  EXPECT_EQ(video::panelTimeText(1.25), "t = 1.25 s");
+  EXPECT_EQ(video::panelTimeText(0), "t = 0.00 s");
+  EXPECT_EQ(video::panelTimeText(12.345), "t = 12.35 s");  // 12.345 is stored just above
+}
+
+TEST(PanelLabel, TitleTopLeftTimeTopRight) {
+  for (const auto& [w, h] : {std::pair{1280, 720}, std::pair{320, 240}}) {
+    Image frame(w, h, 255);
+    video::labelPanel(&frame, "Beetle: simulation, skin stress", 0.5);
+    const int band = static_cast<int>(3 * video::panelTextHeight(h));
+    EXPECT_GT(darkIn(frame, 0, 0, w / 2, band), 30) << w << ": title";
+    EXPECT_GT(darkIn(frame, 3 * w / 4, 0, w, band), 20) << w << ": time";
+    EXPECT_EQ(darkIn(frame, 0, band, w, h), 0) << w << ": below the labels nothing changes";
+    Image untitled(w, h, 255);
+    video::labelPanel(&untitled, "", std::nullopt);
+    EXPECT_EQ(darkIn(untitled, 0, 0, w, h), 0);
+  }
+  Image empty;
+  EXPECT_THROW(video::labelPanel(&empty, "x", 1.0), Error);
+}
