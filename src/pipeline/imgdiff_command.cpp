@@ -1,12 +1,12 @@
 // skinbot imgdiff.
 #include "report/imgdiff/imgdiff_command.h"
-#include "report/imgdiff/imgdiff_dirs.h"
 
 #include <iostream>
 #include <optional>
 #include <system_error>
 
 #include "pipeline/commands.h"
+#include "report/imgdiff/imgdiff_dirs.h"
 
 namespace skinbot::pipeline {
 
@@ -19,8 +19,7 @@ int imgdiffCommand(const ImgdiffArgs& args) {
   // Directory mode when either side is a directory (the other must be one too: exit 2).
   if (std::filesystem::is_directory(args.expected, ec) ||
       std::filesystem::is_directory(args.actual, ec) || args.update)
-    return report::runImgdiffDirs(args.expected, args.actual, options, out, args.update,
-                                  std::cout);
+    return report::runImgdiffDirs(args.expected, args.actual, options, out, args.update, std::cout);
   return report::runImgdiff(args.expected, args.actual, options, out, std::cout);
 }
 

@@ -201,10 +201,9 @@ int simulateCommand(const SimulateArgs& args) {
   json summary = simulationSummary(sc, sr, data, loop, e0, p0, stress_hi);
   if (sc.output.video && !rec.frames.empty()) {
     ScopedStage st(times, "video");
-    summary["gl_renderer"] = writeSimulationVideo(out / "video" / "simulation.mp4", rec,
-                                                  sr.design.shell.outer_faces, stress_hi,
-                                                  weight_n, sc.output,
-                                                  sr.design.robot.title + ": simulation, skin stress");
+    summary["gl_renderer"] = writeSimulationVideo(
+        out / "video" / "simulation.mp4", rec, sr.design.shell.outer_faces, stress_hi, weight_n,
+        sc.output, sr.design.robot.title + ": simulation, skin stress");
   }
   if (sc.output.report && !rec.t_s.empty()) {
     ScopedStage st(times, "report");

@@ -12,10 +12,10 @@ namespace skinbot::report {
 /// One connected component of differing pixels that survives the erosion. Pixel coordinates,
 /// x to the right and y down from the top-left pixel; the box is inclusive.
 struct DiffBlob {
-  int x0 = 0, y0 = 0;        ///< top-left corner of the bounding box (px)
-  int x1 = 0, y1 = 0;        ///< bottom-right corner of the bounding box, inclusive (px)
-  size_t pixels = 0;         ///< differing pixels in the component (before erosion)
-  size_t core_pixels = 0;    ///< pixels of the component left after the erosion (>= 1)
+  int x0 = 0, y0 = 0;      ///< top-left corner of the bounding box (px)
+  int x1 = 0, y1 = 0;      ///< bottom-right corner of the bounding box, inclusive (px)
+  size_t pixels = 0;       ///< differing pixels in the component (before erosion)
+  size_t core_pixels = 0;  ///< pixels of the component left after the erosion (>= 1)
   [[nodiscard]] int width() const { return x1 - x0 + 1; }
   [[nodiscard]] int height() const { return y1 - y0 + 1; }
 };

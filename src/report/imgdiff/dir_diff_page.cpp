@@ -75,7 +75,8 @@ void writeDirDiffPage(const fs::path& out_dir, const DirDiff& diff, const fs::pa
                       const fs::path& actual_dir) {
   std::error_code ec;
   fs::create_directories(out_dir, ec);
-  if (ec) throwIo("cannot create imgdiff report directory '" + out_dir.string() + "': " + ec.message());
+  if (ec)
+    throwIo("cannot create imgdiff report directory '" + out_dir.string() + "': " + ec.message());
   fs::remove_all(out_dir / "files", ec);
   if (ec) throwIo("cannot clear '" + (out_dir / "files").string() + "': " + ec.message());
 
@@ -92,12 +93,12 @@ void writeDirDiffPage(const fs::path& out_dir, const DirDiff& diff, const fs::pa
   h += "img{max-width:31vw;border:1px solid #888;image-rendering:pixelated}\n";
   h += "section{border-top:2px solid #ddd;margin-top:1.5em;padding-top:.5em}\n";
   h += "</style>\n</head>\n<body>\n";
-  h += std::string("<h1 class=\"") + (ok ? "ok\">imgdiff: all images pass" : "bad\">imgdiff: differences") +
-       "</h1>\n";
+  h += std::string("<h1 class=\"") +
+       (ok ? "ok\">imgdiff: all images pass" : "bad\">imgdiff: differences") + "</h1>\n";
   h += "<p>expected: <code>" + htmlEscape(expected_dir.string()) + "</code><br>actual: <code>" +
        htmlEscape(actual_dir.string()) + "</code></p>\n";
-  h += "<p>" + std::to_string(diff.entries.size()) + " images: " +
-       std::to_string(diff.count(DirEntryStatus::kPass)) + " pass, " +
+  h += "<p>" + std::to_string(diff.entries.size()) +
+       " images: " + std::to_string(diff.count(DirEntryStatus::kPass)) + " pass, " +
        std::to_string(diff.count(DirEntryStatus::kFail)) + " different, " +
        std::to_string(diff.count(DirEntryStatus::kMissing)) + " missing, " +
        std::to_string(diff.count(DirEntryStatus::kExtra)) + " extra, " +

@@ -75,7 +75,8 @@ std::string indexHtml(const DiffResult& r, const std::string& expected_label,
   figure("expected.png", "expected");
   figure("actual.png", "actual");
   if (!r.diff_image.empty())
-    figure("diff.png", "diff (red: differs, yellow: anti-aliasing, magenta frame: blob, grey: unchanged)");
+    figure("diff.png",
+           "diff (red: differs, yellow: anti-aliasing, magenta frame: blob, grey: unchanged)");
   else
     h += "<p>No diff image: the sizes differ.</p>\n";
   h += "</div>\n</body>\n</html>\n";

@@ -105,8 +105,8 @@ int DirDiff::exitCode() const {
 }
 
 size_t DirDiff::count(DirEntryStatus s) const {
-  return static_cast<size_t>(
-      std::count_if(entries.begin(), entries.end(), [s](const DirEntry& e) { return e.status == s; }));
+  return static_cast<size_t>(std::count_if(entries.begin(), entries.end(),
+                                           [s](const DirEntry& e) { return e.status == s; }));
 }
 
 std::vector<std::string> listImages(const fs::path& dir) {
@@ -158,8 +158,8 @@ DirDiff compareImageDirs(const fs::path& expected_dir, const fs::path& actual_di
       e.status = DirEntryStatus::kExtra;
     } else {
       try {
-        e.result = compareImages(readImage(expected_dir / path), readImage(actual_dir / path),
-                                 options);
+        e.result =
+            compareImages(readImage(expected_dir / path), readImage(actual_dir / path), options);
         e.status = e.result.within_tolerance ? DirEntryStatus::kPass : DirEntryStatus::kFail;
       } catch (const std::exception& ex) {  // Error(kIo) or an OpenCV exception
         e.status = DirEntryStatus::kError;
@@ -179,10 +179,12 @@ namespace {
 
 std::string countsLine(const DirDiff& d) {
   size_t identical = 0;
-  for (const DirEntry& e : d.entries) identical += e.status == DirEntryStatus::kPass && e.result.identical;
-  return std::to_string(d.entries.size()) + " images: " +
-         std::to_string(d.count(DirEntryStatus::kPass)) + " pass (" + std::to_string(identical) +
-         " identical), " + std::to_string(d.count(DirEntryStatus::kFail)) + " different, " +
+  for (const DirEntry& e : d.entries)
+    identical += e.status == DirEntryStatus::kPass && e.result.identical;
+  return std::to_string(d.entries.size()) +
+         " images: " + std::to_string(d.count(DirEntryStatus::kPass)) + " pass (" +
+         std::to_string(identical) + " identical), " +
+         std::to_string(d.count(DirEntryStatus::kFail)) + " different, " +
          std::to_string(d.count(DirEntryStatus::kMissing)) + " missing, " +
          std::to_string(d.count(DirEntryStatus::kExtra)) + " extra, " +
          std::to_string(d.count(DirEntryStatus::kError)) + " unreadable";
@@ -217,7 +219,8 @@ int update(const fs::path& expected_dir, const fs::path& actual_dir, std::ostrea
   }
   for (const std::string& path : expected)
     if (!in_actual.count(path))
-      out << "imgdiff: kept " << path << ", not produced by ACTUAL (delete it by hand if intended)\n";
+      out << "imgdiff: kept " << path
+          << ", not produced by ACTUAL (delete it by hand if intended)\n";
   out << "imgdiff: update: " << written << " written, " << unchanged << " unchanged\n";
   return 0;
 }
@@ -225,8 +228,8 @@ int update(const fs::path& expected_dir, const fs::path& actual_dir, std::ostrea
 }  // namespace
 
 int runImgdiffDirs(const fs::path& expected_dir, const fs::path& actual_dir,
-                   const DiffOptions& base, const std::optional<fs::path>& out_dir, bool update_goldens,
-                   std::ostream& out) {
+                   const DiffOptions& base, const std::optional<fs::path>& out_dir,
+                   bool update_goldens, std::ostream& out) {
   try {
     if (update_goldens) return update(expected_dir, actual_dir, out);
     const DirDiff d = compareImageDirs(expected_dir, actual_dir, base);

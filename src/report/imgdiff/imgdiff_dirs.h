@@ -49,15 +49,15 @@ enum class DirEntryStatus {
 struct DirEntry {
   std::string path;  ///< relative path, '/' separators
   DirEntryStatus status = DirEntryStatus::kPass;
-  DiffResult result;          ///< for kPass and kFail
-  std::string tolerance;      ///< the rule's tolerance string, or "" (default)
-  int tolerance_line = 0;     ///< line of the rule in the tolerance file, 0 for the default
-  std::string error;          ///< for kError
+  DiffResult result;       ///< for kPass and kFail
+  std::string tolerance;   ///< the rule's tolerance string, or "" (default)
+  int tolerance_line = 0;  ///< line of the rule in the tolerance file, 0 for the default
+  std::string error;       ///< for kError
 };
 
 struct DirDiff {
-  std::vector<DirEntry> entries;  ///< sorted by path
-  std::vector<std::string> notes; ///< e.g. tolerance rules that matched no image
+  std::vector<DirEntry> entries;   ///< sorted by path
+  std::vector<std::string> notes;  ///< e.g. tolerance rules that matched no image
   /// 0 all pass, 1 a failure, missing or extra image, 2 an unreadable image.
   [[nodiscard]] int exitCode() const;
   [[nodiscard]] size_t count(DirEntryStatus s) const;

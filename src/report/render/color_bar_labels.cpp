@@ -18,8 +18,8 @@ std::pair<std::string, double> displayUnit(double magnitude, const std::string& 
   if (unit.empty() || !(magnitude > 0)) return {unit, 1.0};
   const std::string text = formatQuantity(magnitude, unit, 3);
   size_t i = 0;
-  while (i < text.size() && (std::isdigit(static_cast<unsigned char>(text[i])) || text[i] == '.' ||
-                             text[i] == '-'))
+  while (i < text.size() &&
+         (std::isdigit(static_cast<unsigned char>(text[i])) || text[i] == '.' || text[i] == '-'))
     ++i;
   const double shown = std::atof(text.substr(0, i).c_str());
   while (i < text.size() && text[i] == ' ') ++i;
@@ -31,7 +31,8 @@ std::pair<std::string, double> displayUnit(double magnitude, const std::string& 
 
 void drawLine(Image* img, int x0, int x1, int y, const std::uint8_t* c) {
   if (y < 0 || y >= img->height) return;
-  for (int x = std::max(x0, 0); x <= std::min(x1, img->width - 1); ++x) std::memcpy(img->at(x, y), c, 3);
+  for (int x = std::max(x0, 0); x <= std::min(x1, img->width - 1); ++x)
+    std::memcpy(img->at(x, y), c, 3);
 }
 
 }  // namespace

@@ -14,7 +14,9 @@ constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 // Font scale and stroke thickness for a cap height in pixels (Hershey simplex capitals are
 // about 21.4 px high at scale 1, measured with cv::getTextSize on "H").
 double fontScale(double height_px) { return height_px / 21.4; }
-int thickness(double height_px) { return std::max(1, static_cast<int>(std::lround(height_px / 11))); }
+int thickness(double height_px) {
+  return std::max(1, static_cast<int>(std::lround(height_px / 11)));
+}
 
 cv::Scalar rgb(const Vec3& c) {
   const auto v = [](double x) { return std::clamp(x, 0.0, 1.0) * 255.0; };
@@ -25,10 +27,9 @@ cv::Scalar rgb(const Vec3& c) {
 
 std::string asciiText(std::string_view text) {
   static const std::pair<std::string_view, std::string_view> kMap[] = {
-      {"µ", "u"},  {"μ", "u"},  {"·", "*"},  {"°", " deg"}, {"×", "x"},  {"−", "-"},
-      {"–", "-"},  {"—", "-"},  {"⁻", "^-"}, {"⁰", "^0"},   {"¹", "^1"}, {"²", "^2"},
-      {"³", "^3"}, {"⁴", "^4"}, {"⁵", "^5"}, {"⁶", "^6"},   {"⁷", "^7"}, {"⁸", "^8"},
-      {"⁹", "^9"}, {"±", "+-"}};
+      {"µ", "u"},  {"μ", "u"},  {"·", "*"},  {"°", " deg"}, {"×", "x"},  {"−", "-"},  {"–", "-"},
+      {"—", "-"},  {"⁻", "^-"}, {"⁰", "^0"}, {"¹", "^1"},   {"²", "^2"}, {"³", "^3"}, {"⁴", "^4"},
+      {"⁵", "^5"}, {"⁶", "^6"}, {"⁷", "^7"}, {"⁸", "^8"},   {"⁹", "^9"}, {"±", "+-"}};
   std::string out;
   bool in_superscript = false;
   for (size_t i = 0; i < text.size();) {
@@ -78,9 +79,9 @@ void drawText(Image* image, std::string_view text, int x, int y, const TextStyle
   cv::Mat m(image->height, image->width, CV_8UC3, image->rgb.data());  // RGB, shares pixels
   if (style.backing_opacity > 0) {
     const int pad = std::max(1, static_cast<int>(std::lround(style.height_px / 4)));
-    const cv::Rect box = cv::Rect(left - pad, y - e.height - pad, e.width + 2 * pad,
-                                  e.height + 2 * pad + pad) &
-                         cv::Rect(0, 0, image->width, image->height);
+    const cv::Rect box =
+        cv::Rect(left - pad, y - e.height - pad, e.width + 2 * pad, e.height + 2 * pad + pad) &
+        cv::Rect(0, 0, image->width, image->height);
     if (box.area() > 0) {
       cv::Mat roi = m(box);
       cv::Mat fill(roi.size(), roi.type(), rgb(style.backing_color));

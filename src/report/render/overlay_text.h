@@ -21,7 +21,7 @@ enum class TextAlign { kLeft, kRight };
 
 /// How a text is drawn.
 struct TextStyle {
-  double height_px = 12.0;  ///< cap height of the glyphs in pixels (> 0)
+  double height_px = 12.0;              ///< cap height of the glyphs in pixels (> 0)
   Vec3 color = Vec3(0.12, 0.12, 0.14);  ///< sRGB in [0, 1]
   TextAlign align = TextAlign::kLeft;
   /// > 0: a box of the background colour at this opacity is blended in under the text first

@@ -129,8 +129,8 @@ struct Scene {
 /// x1, y1 exclusive; y down), so a report can state the range in a caption or place labels.
 struct ColorBarLegend {
   ColorMap color_map = ColorMap::kViridis;
-  double min = 0.0;  ///< value at the bottom edge
-  double max = 1.0;  ///< value at the top edge
+  double min = 0.0;      ///< value at the bottom edge
+  double max = 1.0;      ///< value at the top edge
   std::string quantity;  ///< ColorBar::quantity
   std::string unit;      ///< ColorBar::unit
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;

@@ -18,8 +18,7 @@ std::string panelTimeText(double time_s) {
 double panelTextHeight(int height) { return std::clamp(0.03 * height, 8.0, 22.0); }
 
 void labelPanel(Image* frame, const std::string& title, std::optional<double> time_s) {
-  if (frame == nullptr || frame->empty())
-    throwBadInput("labelPanel: the frame is empty");
+  if (frame == nullptr || frame->empty()) throwBadInput("labelPanel: the frame is empty");
   render::TextStyle style;
   style.height_px = panelTextHeight(frame->height);
   style.backing_opacity = 0.7;

@@ -43,7 +43,8 @@ TEST(Blobs, ErosionMatchesBruteForceOnRandomMasks) {
   for (const auto& [w, h] : {std::pair{23, 17}, std::pair{5, 40}, std::pair{1, 1}}) {
     Mask m(static_cast<size_t>(w) * h);
     for (auto& v : m) v = rng() % 10 < 8;  // dense, so cores exist
-    for (const int size : {1, 3, 5}) EXPECT_EQ(erodeMask(m, w, h, size), erodeReference(m, w, h, size));
+    for (const int size : {1, 3, 5})
+      EXPECT_EQ(erodeMask(m, w, h, size), erodeReference(m, w, h, size));
   }
 }
 
@@ -76,10 +77,10 @@ TEST(Blobs, SquareLeavesItsCoreAndThinShapesVanish) {
 TEST(Blobs, ComponentKeepsItsThinAttachmentsAndDiagonalNeighbours) {
   const int w = 30, h = 20;
   Mask m(w * h, 0);
-  fillRect(m, w, 2, 2, 4, 4);     // 3 x 3: one core pixel
-  fillRect(m, w, 5, 3, 15, 3);    // a 1-px tail attached to it
+  fillRect(m, w, 2, 2, 4, 4);         // 3 x 3: one core pixel
+  fillRect(m, w, 5, 3, 15, 3);        // a 1-px tail attached to it
   m[4 * w + 16] = m[5 * w + 17] = 1;  // diagonal continuation (8-connected)
-  fillRect(m, w, 20, 10, 24, 14);  // a separate 5 x 5
+  fillRect(m, w, 20, 10, 24, 14);     // a separate 5 x 5
   // Pixels outside the image count as unset: a 2 x 4 block on the left edge has no core (with
   // the border replicated it would).
   fillRect(m, w, 0, 15, 1, 18);

@@ -66,8 +66,7 @@ TEST_P(DefaultTolerance, SevenBySevenMarkFailsWithItsBlobReported) {
     const std::string where = "7x7 px, 49 px at x " + std::to_string(x) + "-" +
                               std::to_string(x + 6) + ", y " + std::to_string(y) + "-" +
                               std::to_string(y + 6);
-    EXPECT_NE(r.summary().find("1 blob (3x3 erosion): " + where), std::string::npos)
-        << r.summary();
+    EXPECT_NE(r.summary().find("1 blob (3x3 erosion): " + where), std::string::npos) << r.summary();
     // The diff image frames the blob in magenta, 2 px outside its box: 11 x 11 outline.
     EXPECT_EQ(countColour(r.diff_image, 255, 0, 255), 40u);
     for (const auto& [px, py] : {std::pair{x - 2, y - 2}, std::pair{x + 8, y + 8},
@@ -181,8 +180,7 @@ TEST_P(DefaultTolerance, LostOnePixelLineVanishesUnderTheErosion) {
 INSTANTIATE_TEST_SUITE_P(Sizes, DefaultTolerance,
                          ::testing::Values(Size2{160, 120}, Size2{1280, 720}),
                          [](const auto& info) {
-                           return std::to_string(info.param.w) + "x" +
-                                  std::to_string(info.param.h);
+                           return std::to_string(info.param.w) + "x" + std::to_string(info.param.h);
                          });
 
 TEST(DiffBlobs, SummaryListsAtMostFiveBlobsAndSeveralBlobsAreSeparate) {
@@ -198,6 +196,5 @@ TEST(DiffBlobs, SummaryListsAtMostFiveBlobsAndSeveralBlobsAreSeparate) {
   EXPECT_NE(r.summary().find("7 blobs (3x3 erosion): 5x4 px, 20 px at x 32-36, y 5-8; 4x4 px"),
             std::string::npos)
       << r.summary();
-  EXPECT_NE(r.summary().find("; +2 more)"), std::string::npos)
-      << r.summary();
+  EXPECT_NE(r.summary().find("; +2 more)"), std::string::npos) << r.summary();
 }

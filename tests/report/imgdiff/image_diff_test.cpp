@@ -1,5 +1,7 @@
 // Properties of compareImages on synthetic images: exact fast path, tolerance to lossy
 // re-encoding, sensitivity to a small mark, anti-aliasing classification, SSIM/PSNR.
+#include "report/imgdiff/image_diff.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +13,6 @@
 
 #include "core/error.h"
 #include "report/imgdiff/antialiasing.h"
-#include "report/imgdiff/image_diff.h"
 #include "report/imgdiff/ssim.h"
 
 using namespace skinbot;

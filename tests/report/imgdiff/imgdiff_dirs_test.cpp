@@ -98,8 +98,7 @@ TEST_F(ImgdiffDirs, ChangedPlotExitsOneAndTheTriagePageNamesIt) {
   const std::string html = page();
   EXPECT_NE(html.find("<h2 class=\"bad\">plots/torque.png: DIFFERENT</h2>"), std::string::npos);
   for (const char* f : {"expected.png", "actual.png", "diff.png"}) {
-    EXPECT_NE(html.find(std::string("src=\"files/plots/torque.png/") + f + "\""),
-              std::string::npos)
+    EXPECT_NE(html.find(std::string("src=\"files/plots/torque.png/") + f + "\""), std::string::npos)
         << f;
     EXPECT_TRUE(fs::is_regular_file(root_ / "triage/files/plots/torque.png" / f)) << f;
   }
@@ -148,8 +147,7 @@ TEST_F(ImgdiffDirs, UnreadableImageExitsTwoAndTheOthersAreStillCompared) {
   io::writeFileAtomic(root_ / "run/renders/side.png", "not a png");
   writePng(root_ / "run/plots/torque.png", plot(true));
   EXPECT_EQ(run(root_ / "golden", root_ / "run"), 2) << out_.str();
-  EXPECT_NE(out_.str().find("imgdiff: renders/side.png: error: "), std::string::npos)
-      << out_.str();
+  EXPECT_NE(out_.str().find("imgdiff: renders/side.png: error: "), std::string::npos) << out_.str();
   EXPECT_NE(out_.str().find("plots/torque.png: DIFFERENT"), std::string::npos) << out_.str();
   EXPECT_NE(page().find("renders/side.png: ERROR"), std::string::npos);
 }
@@ -174,8 +172,9 @@ TEST_F(ImgdiffDirs, PerFileToleranceFromTheExpectedDirectory) {
   // A bad line exits 2 and names the file and line.
   io::writeFileAtomic(root_ / "golden" / kToleranceFileName, "plots/*.png\n");
   EXPECT_EQ(run(root_ / "golden", root_ / "run"), 2);
-  EXPECT_NE(out_.str().find(kToleranceFileName + std::string(":1: \"plots/*.png\" has no tolerance")),
-            std::string::npos)
+  EXPECT_NE(
+      out_.str().find(kToleranceFileName + std::string(":1: \"plots/*.png\" has no tolerance")),
+      std::string::npos)
       << out_.str();
   io::writeFileAtomic(root_ / "golden" / kToleranceFileName, "\n# x\nplots/*.png blob:4\n");
   EXPECT_EQ(run(root_ / "golden", root_ / "run"), 2);
@@ -220,7 +219,8 @@ TEST(ImgdiffGlob, SegmentsAndDoubleStar) {
 TEST(ImgdiffTolerance, RulesParseOnTopOfTheBase) {
   DiffOptions base;
   base.threshold = 0.2;
-  const auto rules = parseToleranceRules("a.png px:1%\n  # c\n b/*.jpg\tssim:0.95 \n", "t.txt", base);
+  const auto rules =
+      parseToleranceRules("a.png px:1%\n  # c\n b/*.jpg\tssim:0.95 \n", "t.txt", base);
   ASSERT_EQ(rules.size(), 2u);
   EXPECT_EQ(rules[0].pattern, "a.png");
   EXPECT_DOUBLE_EQ(rules[0].options.max_diff_fraction, 0.01);

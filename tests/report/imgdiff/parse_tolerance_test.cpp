@@ -1,8 +1,9 @@
 // parseTolerance: accepted forms, defaults kept, and errors that name the bad item.
+#include "report/imgdiff/parse_tolerance.h"
+
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "report/imgdiff/parse_tolerance.h"
 
 using namespace skinbot;
 using namespace skinbot::report;
@@ -85,8 +86,7 @@ TEST(ParseTolerance, BadStringsNameTheProblem) {
   EXPECT_NE(errorOf("aa:maybe").find("not on/off"), std::string::npos);
   EXPECT_NE(errorOf("ssim:").find("\"\" is not a number"), std::string::npos);
   EXPECT_NE(errorOf("px:++1").find("is not a number"), std::string::npos);
-  EXPECT_NE(errorOf("blob:4").find("blob erosion 4 is not an odd whole number"),
-            std::string::npos);
+  EXPECT_NE(errorOf("blob:4").find("blob erosion 4 is not an odd whole number"), std::string::npos);
   EXPECT_NE(errorOf("blob:2.5").find("not an odd whole number"), std::string::npos);
   EXPECT_NE(errorOf("blob:0").find("blob erosion 0 is outside [1, 99]"), std::string::npos);
   EXPECT_NE(errorOf("blob:x").find("\"x\" is not a number"), std::string::npos);

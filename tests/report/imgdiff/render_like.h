@@ -49,8 +49,7 @@ inline cv::Mat renderLikeScene(int width, int height, double shift_px = 0.0,
                                         static_cast<uchar>(248 - 14 * t), static_cast<uchar>(250));
     }
   // Ground plane (a trapezoid) with grid lines.
-  const std::vector<cv::Point> ground = {P(0.05, 0.62), P(0.85, 0.62), P(0.98, 0.95),
-                                         P(0.0, 0.95)};
+  const std::vector<cv::Point> ground = {P(0.05, 0.62), P(0.85, 0.62), P(0.98, 0.95), P(0.0, 0.95)};
   cv::fillConvexPoly(m, ground, cv::Scalar(214, 218, 222), cv::LINE_AA, kShift);
   for (int i = 0; i <= 8; ++i) {
     const double f = i / 8.0;
@@ -76,10 +75,10 @@ inline cv::Mat renderLikeScene(int width, int height, double shift_px = 0.0,
   const double cx = 0.49 * width + shift_px, cy = 0.42 * height, ax = 0.27 * width,
                ay = 0.15 * height;
   cv::Mat cover(height, width, CV_8UC1, cv::Scalar(0));
-  cv::ellipse(cover, P(0.49, 0.42, shift_px),
-              cv::Size(static_cast<int>(std::lround(ax * kOne)),
-                       static_cast<int>(std::lround(ay * kOne))),
-              0, 0, 360, cv::Scalar(255), cv::FILLED, cv::LINE_AA, kShift);
+  cv::ellipse(
+      cover, P(0.49, 0.42, shift_px),
+      cv::Size(static_cast<int>(std::lround(ax * kOne)), static_cast<int>(std::lround(ay * kOne))),
+      0, 0, 360, cv::Scalar(255), cv::FILLED, cv::LINE_AA, kShift);
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
       const int c = cover.at<uchar>(y, x);
