@@ -69,6 +69,20 @@ std::string figure(const std::string& src, const std::string& caption) {
          "\" alt=\"" + caption + "\"></a></figure>\n";
 }
 
+// The one image of a missing or extra entry, copied as PNG next to the page, in a figure row;
+// an image that cannot be read is named instead (the page is still written).
+std::string copyShown(const fs::path& src, const fs::path& dst, const std::string& rel,
+                      const std::string& caption) {
+  Image img;
+  try {
+    img = readImage(src);
+  } catch (const Error& e) {
+    return "<p>" + htmlEscape(e.what()) + "</p>\n";
+  }
+  writePng(dst, img);
+  return "<div class=\"row\">\n" + figure(rel, caption) + "</div>\n";
+}
+
 }  // namespace
 
 void writeDirDiffPage(const fs::path& out_dir, const DirDiff& diff, const fs::path& expected_dir,
@@ -146,15 +160,15 @@ void writeDirDiffPage(const fs::path& out_dir, const DirDiff& diff, const fs::pa
         break;
       }
       case DirEntryStatus::kMissing:
-        writePng(out_dir / dir / "expected.png", readImage(expected_dir / e.path));
         h += "<p>The expected image has no counterpart in the actual directory.</p>\n";
-        h += "<div class=\"row\">\n" + figure(dir + "/expected.png", "expected") + "</div>\n";
+        h += copyShown(expected_dir / e.path, out_dir / dir / "expected.png", dir + "/expected.png",
+                       "expected");
         break;
       case DirEntryStatus::kExtra:
-        writePng(out_dir / dir / "actual.png", readImage(actual_dir / e.path));
         h += "<p>No expected image: a new figure, or a renamed one (refresh the goldens with "
              "--update once it is right).</p>\n";
-        h += "<div class=\"row\">\n" + figure(dir + "/actual.png", "actual") + "</div>\n";
+        h += copyShown(actual_dir / e.path, out_dir / dir / "actual.png", dir + "/actual.png",
+                       "actual");
         break;
       case DirEntryStatus::kError:
         h += "<p>" + htmlEscape(e.error) + "</p>\n";

@@ -141,6 +141,10 @@ TEST_F(ImgdiffDirs, MissingAndExtraImagesAreReportedAndFail) {
   EXPECT_NE(html.find("plots/new_plot.png: EXTRA"), std::string::npos);
   EXPECT_TRUE(fs::is_regular_file(root_ / "triage/files/renders/side.png/expected.png"));
   EXPECT_TRUE(fs::is_regular_file(root_ / "triage/files/plots/new_plot.png/actual.png"));
+  // An extra file that is no image still gets its line and the page is written.
+  io::writeFileAtomic(root_ / "run/plots/broken.png", "not a png");
+  EXPECT_EQ(run(root_ / "golden", root_ / "run"), 1) << out_.str();
+  EXPECT_NE(page().find("cannot read image"), std::string::npos);
 }
 
 TEST_F(ImgdiffDirs, UnreadableImageExitsTwoAndTheOthersAreStillCompared) {
