@@ -23,18 +23,22 @@ struct Size2 {
 
 class DefaultTolerance : public ::testing::TestWithParam<Size2> {
  protected:
-  void SetUp() override { base_ = imageFromRgbMat(renderLikeScene(GetParam().w, GetParam().h)); }
+  void SetUp() override {
+    base_mat_ = renderLikeScene(GetParam().w, GetParam().h);
+    base_ = imageFromRgbMat(base_mat_);
+  }
   int w() const { return GetParam().w; }
   int h() const { return GetParam().h; }
   // A solid mark (no anti-aliasing) of side n px with top-left corner (x, y).
   Image marked(int x, int y, int n, cv::Scalar rgb = cv::Scalar(255, 0, 0)) const {
-    cv::Mat m = renderLikeScene(w(), h());
+    cv::Mat m = base_mat_.clone();
     cv::rectangle(m, cv::Rect(x, y, n, n), rgb, cv::FILLED);
     return imageFromRgbMat(m);
   }
   void log(const char* what, const DiffResult& r) const {
     std::printf("[ metrics  ] %dx%d %s: %s\n", w(), h(), what, r.summary().c_str());
   }
+  cv::Mat base_mat_;  // the scene, RGB
   Image base_;
 };
 
@@ -47,7 +51,7 @@ size_t countColour(const Image& img, std::uint8_t r, std::uint8_t g, std::uint8_
 
 }  // namespace
 
-TEST_P(DefaultTolerance, SevenBySevenMarkFailsWithItsBlobReported) {
+TEST_P(DefaultTolerance, CompactMarksFailWithTheirBlobReported) {
   // On the body (shaded gradient) and on the flat-ish background.
   for (const auto& [fx, fy] : {std::pair{0.45, 0.40}, std::pair{0.2, 0.2}}) {
     const int x = static_cast<int>(fx * w()), y = static_cast<int>(fy * h());
@@ -80,42 +84,42 @@ TEST_P(DefaultTolerance, SevenBySevenMarkFailsWithItsBlobReported) {
     EXPECT_FALSE(rj.within_tolerance) << rj.summary();
     EXPECT_FALSE(rj.blobs.empty()) << rj.summary();
   }
+  {
+    SCOPED_TRACE("the smallest failing mark is 3 x 3");
+    const int x = w() / 5, y = h() / 5;
+    EXPECT_FALSE(compareImages(base_, marked(x, y, 3)).within_tolerance);
+    const DiffResult r2 = compareImages(base_, marked(x, y, 2));
+    EXPECT_EQ(r2.differing_pixels, 4u);
+    EXPECT_TRUE(r2.within_tolerance) << r2.summary();
+    // Blob criterion off (blob_erosion 0): the 7 x 7 mark is only 49 px and passes the 5 % net,
+    // which is how the old default let it through; erosion 1 flags even the 2 x 2 mark.
+    DiffOptions off;
+    off.blob_erosion = 0;
+    EXPECT_TRUE(compareImages(base_, marked(x, y, 7), off).within_tolerance);
+    DiffOptions strict;
+    strict.blob_erosion = 1;
+    EXPECT_FALSE(compareImages(base_, marked(x, y, 2), strict).within_tolerance);
+  }
 }
 
-TEST_P(DefaultTolerance, SmallestFailingMarkIsThreeByThree) {
-  const int x = w() / 5, y = h() / 5;
-  EXPECT_FALSE(compareImages(base_, marked(x, y, 3)).within_tolerance);
-  const DiffResult r2 = compareImages(base_, marked(x, y, 2));
-  EXPECT_EQ(r2.differing_pixels, 4u);
-  EXPECT_TRUE(r2.within_tolerance) << r2.summary();
-  // Blob criterion off (blob_erosion 0): the 7 x 7 mark is only 49 px and passes the 5 % net,
-  // which is how the old default let it through; erosion 1 flags even the 2 x 2 mark.
-  DiffOptions off;
-  off.blob_erosion = 0;
-  EXPECT_TRUE(compareImages(base_, marked(x, y, 7), off).within_tolerance);
-  DiffOptions strict;
-  strict.blob_erosion = 1;
-  EXPECT_FALSE(compareImages(base_, marked(x, y, 2), strict).within_tolerance);
-}
-
-TEST_P(DefaultTolerance, LosslessReencodeIsIdentical) {
+TEST_P(DefaultTolerance, LosslessAndJpegQ95ReencodesPass) {
   std::vector<uchar> bytes;
   cv::Mat bgr, rgb;
-  cv::cvtColor(renderLikeScene(w(), h()), bgr, cv::COLOR_RGB2BGR);
+  cv::cvtColor(base_mat_, bgr, cv::COLOR_RGB2BGR);
   ASSERT_TRUE(cv::imencode(".png", bgr, bytes, {cv::IMWRITE_PNG_COMPRESSION, 1}));
   cv::cvtColor(cv::imdecode(bytes, cv::IMREAD_COLOR), rgb, cv::COLOR_BGR2RGB);
   const DiffResult r = compareImages(base_, imageFromRgbMat(rgb));
   EXPECT_TRUE(r.identical);
   EXPECT_TRUE(r.within_tolerance);
-}
-
-TEST_P(DefaultTolerance, JpegQ95RoundTripPasses) {
-  const Image j = test::jpegRoundTrip(base_, 95);
-  ASSERT_NE(j.rgb, base_.rgb);
-  const DiffResult r = compareImages(base_, j);
-  log("JPEG q95", r);
-  EXPECT_TRUE(r.within_tolerance) << r.summary();
-  EXPECT_TRUE(r.blobs.empty());
+  {
+    SCOPED_TRACE("JPEG q95 round trip");
+    const Image j = test::jpegRoundTrip(base_, 95);
+    ASSERT_NE(j.rgb, base_.rgb);
+    const DiffResult rq = compareImages(base_, j);
+    log("JPEG q95", rq);
+    EXPECT_TRUE(rq.within_tolerance) << rq.summary();
+    EXPECT_TRUE(rq.blobs.empty());
+  }
 }
 
 TEST_P(DefaultTolerance, OnePixelShiftOfTheAntialiasedRobotPasses) {
@@ -133,7 +137,7 @@ TEST_P(DefaultTolerance, OnePixelShiftOfTheAntialiasedRobotPasses) {
   }
 }
 
-TEST_P(DefaultTolerance, ScatteredAntialiasingNoisePasses) {
+TEST_P(DefaultTolerance, ScatteredAntialiasingNoiseAndThinLinesPass) {
   // Every third edge pixel (one differing from a 4-neighbour by > 30 grey levels) changes by
   // up to +-60 levels, as another rasteriser's coverage would, plus isolated random pixels.
   std::mt19937 rng(11);
@@ -165,16 +169,16 @@ TEST_P(DefaultTolerance, ScatteredAntialiasingNoisePasses) {
   DiffOptions strict;
   strict.blob_erosion = 1;
   EXPECT_FALSE(compareImages(base_, noisy, strict).within_tolerance);
-}
-
-TEST_P(DefaultTolerance, LostOnePixelLineVanishesUnderTheErosion) {
-  // A 1-px line (a lost grid line) is not a compact blob: it passes by design.
-  cv::Mat m = renderLikeScene(w(), h());
-  cv::line(m, {w() / 10, h() / 8}, {w() / 2, h() / 8}, cv::Scalar(0, 0, 0), 1);
-  const DiffResult r = compareImages(base_, imageFromRgbMat(m));
-  EXPECT_GT(r.differing_pixels, 10u);
-  EXPECT_TRUE(r.blobs.empty());
-  EXPECT_TRUE(r.within_tolerance) << r.summary();
+  {
+    SCOPED_TRACE("a lost 1-px line vanishes under the erosion");
+    // A 1-px line (a lost grid line) is not a compact blob: it passes by design.
+    cv::Mat m = base_mat_.clone();
+    cv::line(m, {w() / 10, h() / 8}, {w() / 2, h() / 8}, cv::Scalar(0, 0, 0), 1);
+    const DiffResult rl = compareImages(base_, imageFromRgbMat(m));
+    EXPECT_GT(rl.differing_pixels, 10u);
+    EXPECT_TRUE(rl.blobs.empty());
+    EXPECT_TRUE(rl.within_tolerance) << rl.summary();
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Sizes, DefaultTolerance,
