@@ -211,7 +211,7 @@ int runCommand(const RunArgs& args) {
       const double angle = 2.0 * std::numbers::pi * f / frames;
       report::Image frame = renderer->render(scene, orbitCamera(base, angle));
       report::video::labelPanel(&frame, robot.title + ": designed robot, turntable",
-                                f / sc.output.fps);
+                                static_cast<double>(f) / sc.output.fps);
       writer.addFrame(frame);
     }
     writer.close();

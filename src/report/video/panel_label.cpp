@@ -24,10 +24,24 @@ void labelPanel(Image* frame, const std::string& title, std::optional<double> ti
   style.backing_opacity = 0.7;
   const int margin = static_cast<int>(std::lround(0.8 * style.height_px));
   const int baseline = margin + static_cast<int>(std::lround(style.height_px));
-  if (!title.empty()) render::drawText(frame, title, margin, baseline, style);
+  int title_right = 0;  // right end of the title's ink (px)
+  if (!title.empty()) {
+    // A title wider than the frame is drawn smaller (down to 6 px capitals) rather than cut.
+    const int avail = frame->width - 2 * margin;
+    const int w = render::measureText(title, style).width;
+    if (w > avail && avail > 0) style.height_px = std::max(6.0, style.height_px * avail / w);
+    render::drawText(frame, title, margin, baseline, style);
+    title_right = margin + render::measureText(title, style).width;
+  }
   if (time_s) {
+    const std::string t = panelTimeText(*time_s);
+    style.height_px = panelTextHeight(frame->height);
     style.align = render::TextAlign::kRight;
-    render::drawText(frame, panelTimeText(*time_s), frame->width - margin, baseline, style);
+    // On the title's line when both fit with a gap between them, else on the line below.
+    const bool fits =
+        title_right + 2 * margin + render::measureText(t, style).width <= frame->width - margin;
+    const int y = fits ? baseline : baseline + static_cast<int>(std::lround(1.7 * style.height_px));
+    render::drawText(frame, t, frame->width - margin, y, style);
   }
 }
 

@@ -14,8 +14,10 @@ std::string panelTimeText(double time_s);
 double panelTextHeight(int height);
 
 /// Writes `title` at the top-left corner of `frame` and, when given, panelTimeText(time_s) at
-/// the top-right corner, both on a translucent white backing (render/overlay_text.h). An empty
-/// title is skipped. Throws Error(kBadInput) for an empty frame.
+/// the top-right corner (on the line below when it would run into the title), both on a
+/// translucent white backing (render/overlay_text.h). A title wider than the frame is drawn
+/// smaller (capitals down to 6 px), then clipped. An empty title is skipped.
+/// Throws Error(kBadInput) for an empty frame.
 void labelPanel(Image* frame, const std::string& title, std::optional<double> time_s);
 
 }  // namespace skinbot::report::video

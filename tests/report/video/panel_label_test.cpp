@@ -37,6 +37,18 @@ TEST(PanelLabel, TitleTopLeftTimeTopRight) {
     video::labelPanel(&untitled, "", std::nullopt);
     EXPECT_EQ(darkIn(untitled, 0, 0, w, h), 0);
   }
+  // A title too long for one line with the time: the time moves to the line below, so the
+  // first line right of the title stays clear and the time's ink is lower.
+  Image narrow(320, 180, 255);
+  const std::string long_title = "Beetle-like quadruped: designed robot, turntable";
+  video::labelPanel(&narrow, long_title, 0.5);
+  const double th = video::panelTextHeight(180);
+  const int line1 = static_cast<int>(0.8 * th + th);  // baseline of the first line
+  int lowest_right_ink = 0;
+  for (int y = 0; y < 180; ++y)
+    for (int x = 260; x < 320; ++x)
+      if (narrow.at(x, y)[1] < 128) lowest_right_ink = std::max(lowest_right_ink, y);
+  EXPECT_GT(lowest_right_ink, line1 + th / 2) << "time below the title line";
   Image empty;
   EXPECT_THROW(video::labelPanel(&empty, "x", 1.0), Error);
 }
