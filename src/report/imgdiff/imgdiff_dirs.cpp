@@ -202,10 +202,11 @@ int update(const fs::path& expected_dir, const fs::path& actual_dir, std::ostrea
   size_t written = 0, unchanged = 0;
   for (const std::string& path : actual) {
     const fs::path src = actual_dir / path, dst = expected_dir / path;
+    const Image fresh = readImage(src);  // an unreadable new image is an error, never a golden
     if (in_expected.count(path)) {
       bool same = false;
       try {
-        same = compareImages(readImage(dst), readImage(src)).identical;
+        same = compareImages(readImage(dst), fresh).identical;
       } catch (const Error&) {  // an unreadable golden is replaced
       }
       if (same) {

@@ -92,8 +92,9 @@ void writeDirDiffPage(const std::filesystem::path& out_dir, const DirDiff& diff,
 ///
 /// With `update`, nothing is compared: every image of ACTUAL whose pixels differ from its
 /// golden (or that has none) is copied into EXPECTED, one line "imgdiff: updated <path>" each;
-/// goldens that ACTUAL lacks are listed ("kept, not produced by ACTUAL") but not deleted.
-/// Returns 0, or 2 on an error.
+/// goldens that ACTUAL lacks are listed ("kept, not produced by ACTUAL") but not deleted; an
+/// unreadable golden is replaced. Returns 0, or 2 on an error (an image of ACTUAL that cannot
+/// be read stops the update there, before it is copied).
 int runImgdiffDirs(const std::filesystem::path& expected_dir,
                    const std::filesystem::path& actual_dir, const DiffOptions& base,
                    const std::optional<std::filesystem::path>& out_dir, bool update,

@@ -201,6 +201,14 @@ TEST_F(ImgdiffDirs, UpdateRefreshesChangedAndNewGoldensAndKeepsStaleOnes) {
   // Now only the stale golden differs.
   EXPECT_EQ(run(root_ / "golden", root_ / "run", false), 1);
   EXPECT_NE(out_.str().find("1 missing, 0 extra"), std::string::npos) << out_.str();
+  // An unreadable golden is replaced; an unreadable new image is an error and is not copied.
+  io::writeFileAtomic(root_ / "golden/plots/torque.png", "broken golden");
+  EXPECT_EQ(run(root_ / "golden", root_ / "run", false, true), 0) << out_.str();
+  EXPECT_EQ(readImage(root_ / "golden/plots/torque.png").rgb, plot(true).rgb);
+  io::writeFileAtomic(root_ / "run/plots/zz_broken.png", "not a png");
+  EXPECT_EQ(run(root_ / "golden", root_ / "run", false, true), 2) << out_.str();
+  EXPECT_FALSE(fs::exists(root_ / "golden/plots/zz_broken.png"));
+  fs::remove(root_ / "run/plots/zz_broken.png");
   // Update into a golden directory that does not exist yet creates it.
   EXPECT_EQ(run(root_ / "fresh", root_ / "run", false, true), 0) << out_.str();
   EXPECT_EQ(run(root_ / "fresh", root_ / "run", false), 0) << out_.str();
