@@ -26,10 +26,12 @@ demo: build-cli
 	@OPENBLAS_NUM_THREADS=$(JOBS) $(BUILD_DIR)/src/skinbot run examples/beetle_walk.toml --out $(DEMO_OUT)
 	@echo "run directory: $(abspath $(DEMO_OUT))"
 
-# ctest runs $(JOBS) tests at once, each with one OpenBLAS thread: $(JOBS) threads per test
-# put $(JOBS) x $(JOBS) busy threads on $(JOBS) cores, spinning in the kernel.
+# ctest runs $(JOBS) tests at once, each with one OpenBLAS and one OpenMP thread: $(JOBS)
+# threads per test put $(JOBS) x $(JOBS) busy threads on $(JOBS) cores, spinning in the kernel
+# (measured on `skinbot plan` of a 31-frame trot under ctest-like load: 13% less CPU time with
+# one OpenMP thread).
 test: build
-	@cd $(BUILD_DIR) && OPENBLAS_NUM_THREADS=1 ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
+	@cd $(BUILD_DIR) && OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
 
 bench: build
 	@for b in $(BUILD_DIR)/tests/bench/bench_*; do [ -x "$$b" ] && OPENBLAS_NUM_THREADS=$(JOBS) $$b; done

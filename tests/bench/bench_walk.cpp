@@ -2,7 +2,8 @@
 // (tests/physics/coupling/beetle_walk_fixture.h), the case every motion check runs.
 //   BM_CoupledStep_beetleWalk_skinbot/V/R  V skin vertices; R: 0 fast path (default options),
 //                                          1 reference path (CoupledSolverOptions::reference),
-//                                          2 reference + simplicial, 3 2 + warm contacts
+//                                          2 reference + simplicial, 3 2 + warm contacts,
+//                                          4 fast path + inexact contact rounds (rejected)
 //   BM_WalkAccuracy_beetle/V/T/R           T ms of the walk with the options R (as above), the
 //                                          reference and the reference at half its force
 //                                          tolerance (noise floor);
@@ -41,9 +42,15 @@ physics::fem::NewtonOptions checkNewton() {
 
 /// R of the benchmark: 1 the reference, 2 the reference with a simplicial factor, 3 that with
 /// warm-started contact labels (rejected: another active set, see coupled_data.h), 0 the
-/// defaults (supernodal factor and chord steps on a reused factor).
+/// defaults (supernodal factor and chord steps on a reused factor), 4 the defaults with inexact
+/// contact rounds (rejected for the same reason, see coupled_data.h).
 cp::CoupledSolverOptions solverOptions(int r) {
   if (r == 0) return cp::CoupledSolverOptions{};
+  if (r == 4) {
+    cp::CoupledSolverOptions o;
+    o.inexact_round_iterations = 2;
+    return o;
+  }
   cp::CoupledSolverOptions o = cp::CoupledSolverOptions::reference();
   o.simplicial_factor = r >= 2;
   o.warm_start_contacts = r >= 3;
@@ -138,6 +145,7 @@ BENCHMARK(BM_CoupledStep_beetleWalk_skinbot)
     ->Args({1500, 2})
     ->Args({1500, 3})
     ->Args({1500, 0})
+    ->Args({1500, 4})
     ->Args({3000, 1})
     ->Args({3000, 0})
     ->Unit(benchmark::kMillisecond)
@@ -146,6 +154,7 @@ BENCHMARK(BM_CoupledStep_beetleWalk_skinbot)
 BENCHMARK(BM_WalkAccuracy_beetle)
     ->Args({1000, 500, 0})
     ->Args({1000, 500, 2})
+    ->Args({1000, 500, 4})
     ->Args({1500, 1000, 0})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);

@@ -140,18 +140,31 @@ void runContactRounds(const StepContext& c, const fem::NewtonOptions& newton,
   CoupledData& d = c.d;
   if (!c.solver.warm_start_contacts)
     std::fill(d.ws.slide_dir.begin(), d.ws.slide_dir.end(), Vec2::Zero());
-  for (int round = 0; round < m.contact.max_rounds; ++round) {
+  // Inexact rounds (CoupledSolverOptions::inexact_round_iterations) while the labels change;
+  // the round that confirms them is always solved to tolerance. The confirming solves do not
+  // count against max_rounds.
+  const bool inexact = c.solver.inexact_round_iterations > 0;
+  fem::NewtonOptions loose = newton;
+  loose.max_iterations = std::min(newton.max_iterations, c.solver.inexact_round_iterations);
+  bool exact = !inexact;
+  for (int label_rounds = 0; label_rounds < m.contact.max_rounds;) {
     ++rep.contact_rounds;
     applyRoundConstraints(c);
-    const NewtonResult nr = solveRound(c, d.ws.joints, newton, rep);
+    const NewtonResult nr = solveRound(c, d.ws.joints, exact ? newton : loose, rep);
     rep.newton_iterations += nr.iterations;
-    rep.newton_converged = rep.newton_converged && nr.converged;
+    if (exact) rep.newton_converged = rep.newton_converged && nr.converged;
     rep.residual_n = nr.residual;
     // Both checks run every round (no short-circuit): saturation, then the contact labels.
     bool changed = saturateDrives(c, d.ws.joints, rep);
     if (m.contact.enabled && labelContacts(c)) changed = true;
-    if (!changed) break;
-    if (round + 1 == m.contact.max_rounds) rep.contact_converged = false;
+    if (!changed) {
+      if (exact) break;
+      exact = true;  // confirm these labels with a converged solve
+      continue;
+    }
+    exact = !inexact;
+    ++label_rounds;
+    if (label_rounds == m.contact.max_rounds) rep.contact_converged = false;
   }
 }
 

@@ -47,14 +47,26 @@ struct CoupledSolverOptions {
   /// between them are extra, and only a negligible Newton step counts as convergence.
   /// 0: a fresh factorization at every iterate (the reference). >= 0.
   int max_factor_reuse = 3;
+  /// Inexact contact rounds: a round whose active set is still being found stops after this
+  /// many fresh Newton iterations (plus their chord steps) and relabels on that iterate; once
+  /// a round leaves the labels and drives unchanged, the same active set is solved to the full
+  /// force tolerance and checked again, so a step ends only on labels consistent with a
+  /// converged solve, as in the reference. 0: every round is solved to tolerance (the
+  /// reference). >= 0. Off by default: measured on the walking beetle (bench_walk, 1,500
+  /// vertices, 2 iterations) it saves 35% of the step's CPU time (29 -> 21 Newton iterations,
+  /// 22 -> 15 factorizations per step) but, like warm_start_contacts, lands on another
+  /// consistent active set: 0.83 mm of root, 0.018 rad of joint angle and 3.4 mm of skin from
+  /// the reference after 0.5 s at 1,000 vertices (noise floor 7e-8 m, 4e-7 rad).
+  int inexact_round_iterations = 0;
   /// The reference path: the behaviour before issue 12's speed work (supernodal, a fresh
   /// factorization at every Newton iterate, every contact restarting as stick); it differs from
-  /// the defaults only in max_factor_reuse.
+  /// the defaults only in max_factor_reuse and inexact_round_iterations.
   static CoupledSolverOptions reference() {
     CoupledSolverOptions o;
     o.simplicial_factor = false;
     o.warm_start_contacts = false;
     o.max_factor_reuse = 0;
+    o.inexact_round_iterations = 0;
     return o;
   }
 };

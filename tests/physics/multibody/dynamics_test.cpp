@@ -28,11 +28,6 @@ using namespace skinbot::multibody_test;
 
 namespace {
 
-std::vector<Model> testModels(std::mt19937& rng) {
-  return {makeQuadruped(rng, true), makeQuadruped(rng, false), makeChain(rng, 3, true),
-          makeChain(rng, 3, false)};
-}
-
 std::vector<LinkWrench> randomWrenches(const Model& m, std::mt19937& rng) {
   std::vector<LinkWrench> w(m.numLinks());
   for (auto& x : w) {
@@ -42,8 +37,6 @@ std::vector<LinkWrench> randomWrenches(const Model& m, std::mt19937& rng) {
   }
   return w;
 }
-
-double relErr(const MatX& a, const MatX& b) { return (a - b).norm() / std::max(1e-300, b.norm()); }
 
 }  // namespace
 

@@ -28,11 +28,6 @@ Vec3 rotationVector(const Mat3& R) {
   return aa.angle() * aa.axis();
 }
 
-std::vector<Model> testModels(std::mt19937& rng) {
-  return {makeQuadruped(rng, true), makeQuadruped(rng, false), makeChain(rng, 3, true),
-          makeChain(rng, 3, false)};
-}
-
 }  // namespace
 
 TEST(MultibodyKinematics, TwoLinkPoseByHand) {

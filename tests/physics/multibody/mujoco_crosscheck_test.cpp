@@ -99,8 +99,6 @@ MjResult mujocoMassAndBias(const mjModel* m, mjData* d, const DofMap& map, const
   return r;
 }
 
-double relErr(const MatX& a, const MatX& b) { return (a - b).norm() / std::max(1e-300, b.norm()); }
-
 struct Case {
   const char* name;
   Model model;

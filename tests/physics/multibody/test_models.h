@@ -3,6 +3,7 @@
 /// and an MJCF writer for MuJoCo cross-checks (test side, independent of src/io/urdf_writer).
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cstdio>
 #include <random>
 #include <string>
@@ -187,6 +188,17 @@ inline std::string toMjcf(const Model& model, double dt_s = 1e-3,
   s += "  </worldbody>\n";
   s += "</mujoco>\n";
   return s;
+}
+
+/// The four test robots: a floating and a fixed quadruped, a floating and a fixed 3-link chain.
+inline std::vector<Model> testModels(std::mt19937& rng) {
+  return {makeQuadruped(rng, true), makeQuadruped(rng, false), makeChain(rng, 3, true),
+          makeChain(rng, 3, false)};
+}
+
+/// |a - b| / |b| (Frobenius).
+inline double relErr(const MatX& a, const MatX& b) {
+  return (a - b).norm() / std::max(1e-300, b.norm());
 }
 
 }  // namespace skinbot::multibody_test
