@@ -29,26 +29,5 @@ endif()
 include(SkinbotCompileTime)
 skinbot_apply_compile_time_measures()
 
-# ---- package config so another project can find_package(skinbot) ----
-include(CMakePackageConfigHelpers)
-install(TARGETS skinbot_lib ${SKINBOT_LAYER_LIBRARIES} skinbot EXPORT skinbotTargets
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
-        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY src/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/skinbot
-        FILES_MATCHING PATTERN "*.h")
-install(EXPORT skinbotTargets NAMESPACE skinbot::
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/skinbot)
-configure_package_config_file(cmake/skinbotConfig.cmake.in
-  ${CMAKE_CURRENT_BINARY_DIR}/skinbotConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/skinbot)
-write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/skinbotConfigVersion.cmake
-  COMPATIBILITY SameMajorVersion)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/skinbotConfig.cmake
-              ${CMAKE_CURRENT_BINARY_DIR}/skinbotConfigVersion.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/skinbot)
-# robots/cow holds a third-party mesh of unknown licence (robots/cow/ORIGIN.md): it is for tests
-# and stays out of any installed package.
-install(DIRECTORY robots report_templates DESTINATION ${CMAKE_INSTALL_DATADIR}/skinbot
-        REGEX "/robots/cow$" EXCLUDE)
+# Install, the exported CMake package (skinbot::skinbot, skinbot::cli) and the Debian package.
+include(SkinbotInstall)

@@ -16,6 +16,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev libkainjow-mustache-dev nlohmann-json3-dev
   libmujoco-dev libqhull-dev libexpat1-dev
+  liburdfdom-tools python3-jsonschema
   libbullet-dev
   ffmpeg poppler-utils qpdf
   gcc-avr avr-libc binutils-avr arduino-core-avr

@@ -7,7 +7,23 @@
 # (tests/layering). Sources are globbed per layer folder, so a new file pair needs no CMake edit.
 # Heavy third-party libraries attach privately to the one layer that uses them.
 
+# The data directory relative to the libraries' directory (core/data_dir.h): the installed
+# libraries find share/skinbot from wherever the prefix was copied.
+file(RELATIVE_PATH SKINBOT_LIB_TO_DATA_DIR ${CMAKE_INSTALL_FULL_LIBDIR}
+     ${CMAKE_INSTALL_FULL_DATADIR}/skinbot)
 configure_file(core/build_config.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/build_config.h @ONLY)
+# The git revision for `skinbot --version`, read at configure time (only the command includes it).
+set(SKINBOT_GIT_REVISION unknown)
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} -C ${PROJECT_SOURCE_DIR} describe --always --dirty
+                  OUTPUT_VARIABLE rev OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET
+                  RESULT_VARIABLE rev_rc)
+  if(rev_rc EQUAL 0 AND rev)
+    set(SKINBOT_GIT_REVISION ${rev})
+  endif()
+endif()
+configure_file(cli/git_revision.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cli/git_revision.h @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/layers.txt)
 
 # ---- what each layer uses besides other layers ----
@@ -46,9 +62,11 @@ foreach(line IN LISTS layer_lines)
     target_link_libraries(skinbot PRIVATE ${layer_deps})
     target_include_directories(skinbot PRIVATE ${SKINBOT_PRIVATE_INCLUDES_cli})
     target_compile_options(skinbot PRIVATE -Wall -Wextra -Wno-unused-parameter)
-    # Exported as skinbot::command (skinbot::skinbot is the library umbrella).
-    set_target_properties(skinbot PROPERTIES EXPORT_NAME command
-                          INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+    # Exported as skinbot::cli (skinbot::skinbot is the library umbrella). The run path is
+    # relative, so an installed prefix can be moved.
+    file(RELATIVE_PATH bin_to_lib ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+    set_target_properties(skinbot PROPERTIES EXPORT_NAME cli
+                          INSTALL_RPATH "$ORIGIN/${bin_to_lib}")
     continue()
   endif()
 
@@ -68,6 +86,10 @@ foreach(line IN LISTS layer_lines)
   endif()
   if(layer STREQUAL "core")
     # One include root for every layer: #include "<layer>/<file>.h".
+    # The headers are C++20: a consumer of the installed package compiles them as such.
+    target_compile_features(skinbot_core PUBLIC cxx_std_20)
+    # dladdr (core/data_dir.cpp): in libc since glibc 2.34, libdl before.
+    target_link_libraries(skinbot_core PRIVATE ${CMAKE_DL_LIBS})
     target_include_directories(skinbot_core PUBLIC
       $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
       $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>

@@ -4,17 +4,42 @@
 #include <cstdio>
 #include <iostream>
 
+#include "cli/git_revision.h"
 #include "core/build_config.h"
+#include "core/data_dir.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "pipeline/commands.h"
+#include "report/render/render_backend.h"
+
+namespace {
+
+/// `skinbot --version`: the version, the git revision it was configured from, the GL
+/// renderer the reports and videos would use (an OSMesa context is created to ask) and the
+/// data directory (built-in robots, report templates, fonts) it would read.
+std::string versionText() {
+  using namespace skinbot;
+  std::string gl;
+  try {
+    auto backend = report::render::createOsMesaBackend();
+    backend->makeCurrent(1, 1);
+    gl = backend->rendererString() + ", OpenGL " + backend->versionString();
+  } catch (const std::exception& e) {
+    gl = std::string("unavailable (") + e.what() + ")";
+  }
+  return "skinbot " + std::string(build::kVersion) + "\ngit revision: " + build::kGitRevision +
+         "\nGL renderer: " + gl + "\ndata directory: " + dataDir().string();
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace skinbot;
   CLI::App app{
       "skinbot: computational design of skinned quadruped robots.\n"
       "Input is files, output is files; see README.md."};
-  app.set_version_flag("--version", std::string(build::kVersion));
+  app.set_version_flag("--version", versionText,
+                       "print the version, git revision, GL renderer and data directory");
   app.require_subcommand(1);
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "debug logging");
@@ -36,8 +61,9 @@ int main(int argc, char** argv) {
 
   pipeline::PlanArgs plan;
   auto* plan_cmd = app.add_subcommand(
-      "plan", "plan the motion (space-time, kinematic-only baseline), check both in the full "
-              "simulation, write the servo program, Arduino sketch, report and video");
+      "plan",
+      "plan the motion (space-time, kinematic-only baseline), check both in the full "
+      "simulation, write the servo program, Arduino sketch, report and video");
   plan_cmd->add_option("scenario", plan.scenario, "scenario TOML with a [motion] table")
       ->required();
   plan_cmd->add_option("--out", plan.out_dir, "run directory (default: runs/<scenario name>_plan)");

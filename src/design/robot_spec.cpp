@@ -7,7 +7,7 @@
 #include <numbers>
 #include <tuple>
 
-#include "core/build_config.h"
+#include "core/data_dir.h"
 #include "core/error.h"
 #include "design/folding_regions.h"
 #include "design/skeletal_line.h"
@@ -99,7 +99,6 @@ std::vector<Vec3> legDirections(const ConfigSection& sk, const std::string& key,
   return out;
 }
 
-
 /// Reads the body mesh through the intake (repairs what it can, explains what it cannot)
 /// and brings it into the world frame in metres. With up_axis/forward_axis given the mesh
 /// is rotated (forward -> +x, up -> +z, y = z x x), scaled (length_m along x, or scale),
@@ -163,12 +162,7 @@ double RobotSpec::skeletonMassKg() const {
   return m;
 }
 
-fs::path dataDir() {
-  if (const char* env = std::getenv("SKINBOT_DATA_DIR"); env && *env) return env;
-  const fs::path src = build::kSourceDir;
-  if (fs::exists(src / "robots")) return src;
-  return build::kInstallDataDir;
-}
+fs::path dataDir() { return skinbot::dataDir(); }
 
 fs::path resolveRobotFile(const std::string& ref, const fs::path& base_dir) {
   fs::path p = ref;
@@ -293,8 +287,7 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
     {
       Vec3 m = r.motor.size_m;
       std::sort(m.data(), m.data() + 3);
-      eo.servo_fit_radius_m =
-          e.boolean("fit_servos", true) ? 0.5 * std::hypot(m[0], m[1]) : 0.0;
+      eo.servo_fit_radius_m = e.boolean("fit_servos", true) ? 0.5 * std::hypot(m[0], m[1]) : 0.0;
       eo.min_joint_spacing_m = m[2];
     }
     if (sk.has("leg_link_widths_m"))

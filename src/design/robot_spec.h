@@ -167,8 +167,9 @@ void readMotorOverrides(const io::ConfigSection& root, RobotSpec& robot);
 std::filesystem::path resolveRobotFile(const std::string& ref,
                                        const std::filesystem::path& base_dir);
 
-/// The data directory holding robots/ and report_templates/: $SKINBOT_DATA_DIR, else the
-/// source tree, else the installed share directory.
+/// The data directory holding robots/ and report_templates/: skinbot::dataDir()
+/// (core/data_dir.h: $SKINBOT_DATA_DIR, else the install prefix this library was loaded
+/// from, else the source tree).
 std::filesystem::path dataDir();
 
 /// The skeleton as a floating-base multibody model (link frames aligned with the world

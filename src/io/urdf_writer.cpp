@@ -62,9 +62,60 @@ void checkUnique(std::map<std::string, int>& seen, const std::string& name, int 
   }
 }
 
+std::string xmlEscape(const std::string& t) {
+  std::string out;
+  for (const char c : t) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+void checkGeometry(const Model& model, const UrdfGeometry& g) {
+  const auto n = static_cast<size_t>(model.numLinks());
+  if (!g.visuals.empty() && g.visuals.size() != n)
+    throwBadInput("toUrdf: geometry.visuals has " + std::to_string(g.visuals.size()) +
+                  " lists, expected one per link (" + std::to_string(n) + ")");
+  if (!g.collisions.empty() && g.collisions.size() != n)
+    throwBadInput("toUrdf: geometry.collisions has " + std::to_string(g.collisions.size()) +
+                  " lists, expected one per link (" + std::to_string(n) + ")");
+  for (size_t k = 0; k < g.visuals.size(); ++k)
+    for (const UrdfMesh& v : g.visuals[k]) {
+      if (v.filename.empty())
+        throwBadInput("toUrdf: a visual mesh of link " + std::to_string(k) + " '" +
+                      model.links[k].name + "' has an empty filename");
+      bool declared = false;
+      for (const auto& m : g.materials) declared = declared || m.name == v.material;
+      if (!declared)
+        throwBadInput("toUrdf: visual '" + v.filename + "' of link '" + model.links[k].name +
+                      "' uses material '" + v.material + "', which is not in geometry.materials");
+    }
+  for (size_t k = 0; k < g.collisions.size(); ++k)
+    for (const UrdfBox& b : g.collisions[k])
+      if (!(b.size_m.minCoeff() > 0) || !b.size_m.allFinite())
+        throwBadInput("toUrdf: a collision box of link " + std::to_string(k) + " '" +
+                      model.links[k].name + "' has size_m " + vec(b.size_m) +
+                      " (m), expected every edge > 0");
+}
+
 }  // namespace
 
-std::string toUrdf(const Model& model, const std::string& robot_name) {
+std::string toUrdf(const Model& model, const std::string& robot_name,
+                   const UrdfGeometry& geometry) {
   physics::multibody::validateModel(model);
   const int n = model.numLinks();
   std::vector<std::string> link_names(n), joint_names(n);
@@ -79,6 +130,7 @@ std::string toUrdf(const Model& model, const std::string& robot_name) {
     joint_names[k] = l.joint_name.empty() ? link_names[k] + "_joint" : sanitize(l.joint_name);
     checkUnique(seen_joints, joint_names[k], k, model, "joint");
   }
+  checkGeometry(model, geometry);
   std::string robot = sanitize(robot_name);
   if (robot.empty()) robot = "robot";
 
@@ -89,6 +141,9 @@ std::string toUrdf(const Model& model, const std::string& robot_name) {
                             : "fixed base (the root is the world-fixed base link)") +
        "; SI units, angles in radians -->\n";
   s += "<robot name=\"" + robot + "\">\n";
+  for (const UrdfMaterial& m : geometry.materials)
+    s += "  <material name=\"" + xmlEscape(m.name) + "\"><color rgba=\"" + vec(m.rgb) +
+         " 1\"/></material>\n";
   for (int k = 0; k < n; ++k) {
     const Link& l = model.links[k];
     const Mat3 I = 0.5 * (l.I_Com_L + l.I_Com_L.transpose());
@@ -100,6 +155,22 @@ std::string toUrdf(const Model& model, const std::string& robot_name) {
          num(I(0, 2)) + "\" iyy=\"" + num(I(1, 1)) + "\" iyz=\"" + num(I(1, 2)) + "\" izz=\"" +
          num(I(2, 2)) + "\"/>\n";
     s += "    </inertial>\n";
+    if (!geometry.visuals.empty())
+      for (const UrdfMesh& v : geometry.visuals[static_cast<size_t>(k)]) {
+        s += "    <visual>\n";
+        s += "      <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n";
+        s += "      <geometry><mesh filename=\"" + xmlEscape(v.filename) + "\"/></geometry>\n";
+        s += "      <material name=\"" + xmlEscape(v.material) + "\"/>\n";
+        s += "    </visual>\n";
+      }
+    if (!geometry.collisions.empty())
+      for (const UrdfBox& b : geometry.collisions[static_cast<size_t>(k)]) {
+        s += "    <collision>\n";
+        s += "      <origin xyz=\"" + vec(b.p_LB) + "\" rpy=\"" + vec(rollPitchYaw(b.R_LB)) +
+             "\"/>\n";
+        s += "      <geometry><box size=\"" + vec(b.size_m) + "\"/></geometry>\n";
+        s += "    </collision>\n";
+      }
     s += "  </link>\n";
   }
   for (int k = 1; k < n; ++k) {
@@ -114,6 +185,15 @@ std::string toUrdf(const Model& model, const std::string& robot_name) {
          "\" effort=\"" + num(effort) + "\" velocity=\"" + num(l.velocity_limit_rps) + "\"/>\n";
     s += "    <dynamics damping=\"" + num(l.damping_nms) + "\" friction=\"0\"/>\n";
     s += "  </joint>\n";
+  }
+  if (!geometry.mujoco_meshdir.empty()) {
+    // MuJoCo's URDF import keeps visual geoms and finds the meshes only when told, and
+    // would fuse the parentless root (no joint to the world) into the world body, its
+    // geometry and mass with it.
+    s += "  <mujoco>\n";
+    s += "    <compiler discardvisual=\"false\" fusestatic=\"false\" meshdir=\"" +
+         xmlEscape(geometry.mujoco_meshdir) + "\"/>\n";
+    s += "  </mujoco>\n";
   }
   s += "</robot>\n";
   return s;

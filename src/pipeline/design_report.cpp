@@ -10,10 +10,10 @@
 #include "design/fabrication/skin_fabrication_writer.h"
 #include "design/parts/fabrication_parts.h"
 #include "design/skin_cross_section.h"
+#include "design/urdf_geometry.h"
 #include "io/atomic_file.h"
 #include "io/mesh_io.h"
 #include "io/msh_writer.h"
-#include "io/urdf_writer.h"
 #include "io/vtk_writer.h"
 #include "mesh/mesh_check.h"
 #include "pipeline/robot_summary.h"
@@ -176,9 +176,10 @@ json writeDesignFiles(const design::DesignedRobot& d, const fs::path& out) {
     files.push_back({{"path", rel}, {"what", what}});
   };
   {
-    const auto model = design::toMultibodyModel(d.robot);
-    io::writeFileAtomic(out / "robot" / (robot.name + ".urdf"), io::toUrdf(model, robot.name));
-    file("robot/" + robot.name + ".urdf", "skeleton with the parts' masses and inertias (URDF)");
+    design::writeRobotUrdf(d, out / "robot");
+    file("robot/" + robot.name + ".urdf",
+         "skeleton with the parts' masses and inertias, the parts and servos as visual meshes "
+         "(robot/meshes/, link frames) and bounding boxes as collision shapes (URDF)");
     io::writeMesh(out / "robot" / "body.stl", robot.body_mesh);
     file("robot/body.stl", "body surface after intake, metres, robot frame");
     io::writeMesh(out / "robot" / "skin_outer.stl", d.outer_surface);

@@ -19,10 +19,10 @@
 #include "core/timer.h"
 #include "design/design_robot.h"
 #include "design/robot_spec.h"
+#include "design/urdf_geometry.h"
 #include "pipeline/design_report.h"
 #include "io/atomic_file.h"
 #include "io/mesh_io.h"
-#include "io/urdf_writer.h"
 #include "io/vtk_writer.h"
 #include "mesh/mesh_check.h"
 #include "pipeline/commands.h"
@@ -149,10 +149,9 @@ int runCommand(const RunArgs& args) {
       outputs["design_files"] = ds["files"];
       stages_run.push_back("design");
     } else {
-      // Only what the robot needs to be loaded elsewhere: the URDF (the parts' masses),
+      // Only what the robot needs to be loaded elsewhere: the URDF (the parts' masses, meshes),
       // the body surface and the tetrahedral skin.
-      const auto model = design::toMultibodyModel(d.robot);
-      io::writeFileAtomic(out / "robot" / (robot.name + ".urdf"), io::toUrdf(model, robot.name));
+      design::writeRobotUrdf(d, out / "robot");  // with the parts as visual meshes
       io::writeMesh(out / "robot" / "body.stl", robot.body_mesh);
       VecXi glue_link = VecXi::Constant(d.shell.tets.numVertices(), -1);
       for (const auto& g : d.glue.vertices) glue_link[g.skin_vertex] = g.link;

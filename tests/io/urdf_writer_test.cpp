@@ -227,3 +227,55 @@ TEST(MultibodyUrdf, InvalidModelIsRejectedNamingTheLink) {
     EXPECT_NE(std::string(e.what()).find("link 2 'link2'"), std::string::npos) << e.what();
   }
 }
+
+TEST(MultibodyUrdf, GeometryGivesVisualsCollisionBoxesAndTheMujocoExtension) {
+  std::mt19937 rng(204);
+  Model m = makeChain(rng, 3, true);
+  io::UrdfGeometry g;
+  g.materials = {{"printed", Vec3(0.9, 0.9, 0.9)}};
+  g.visuals = {{{"meshes/a b&.stl", "printed"}}, {}, {{"meshes/c.stl", "printed"}}};
+  const Mat3 R = randomRotation(rng);
+  g.collisions = {{}, {{Vec3(0.1, -0.2, 0.3), R, Vec3(0.01, 0.02, 0.03)}}, {}};
+  g.mujoco_meshdir = "meshes";
+  const Element robot = parseXml(io::toUrdf(m, "g", g));
+  ASSERT_EQ(childrenNamed(robot, "material").size(), 1u);
+  const auto links = childrenNamed(robot, "link");
+  EXPECT_EQ(childrenNamed(*links[0], "visual").size(), 1u);
+  EXPECT_EQ(childrenNamed(*links[1], "visual").size(), 0u);
+  EXPECT_EQ(childrenNamed(*links[2], "visual").size(), 1u);
+  EXPECT_EQ(links[0]->child("visual")->child("geometry")->child("mesh")->attrs.at("filename"),
+            "meshes/a b&.stl");  // escaped in the file, read back as written
+  EXPECT_EQ(links[0]->child("visual")->child("material")->attrs.at("name"), "printed");
+  const auto boxes = childrenNamed(*links[1], "collision");
+  ASSERT_EQ(boxes.size(), 1u);
+  EXPECT_EQ(parseVec(boxes[0]->child("origin")->attrs.at("xyz")), Vec3(0.1, -0.2, 0.3));
+  EXPECT_LT(
+      (fromRpy(parseVec(boxes[0]->child("origin")->attrs.at("rpy"))) - R).cwiseAbs().maxCoeff(),
+      1e-12);
+  EXPECT_EQ(parseVec(boxes[0]->child("geometry")->child("box")->attrs.at("size")),
+            Vec3(0.01, 0.02, 0.03));
+  const Element* mj = robot.child("mujoco");
+  ASSERT_NE(mj, nullptr);
+  EXPECT_EQ(mj->child("compiler")->attrs.at("discardvisual"), "false");
+  EXPECT_EQ(mj->child("compiler")->attrs.at("meshdir"), "meshes");
+
+  // Mismatched geometry is refused naming what is wrong.
+  io::UrdfGeometry bad = g;
+  bad.visuals.pop_back();
+  EXPECT_THROW(io::toUrdf(m, "g", bad), Error);
+  bad = g;
+  bad.visuals[0][0].material = "steel";
+  try {
+    io::toUrdf(m, "g", bad);
+    ADD_FAILURE() << "undeclared material accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'steel'"), std::string::npos) << e.what();
+  }
+  bad = g;
+  bad.collisions[1][0].size_m.y() = 0;
+  EXPECT_THROW(io::toUrdf(m, "g", bad), Error);
+  // Without geometry: no visual, collision, material or extension (the skeleton alone).
+  const Element plain = parseXml(io::toUrdf(m, "g"));
+  EXPECT_EQ(plain.child("mujoco"), nullptr);
+  EXPECT_EQ(plain.child("material"), nullptr);
+}

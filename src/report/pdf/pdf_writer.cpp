@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/build_config.h"
+#include "core/data_dir.h"
 #include "core/error.h"
 #include "io/atomic_file.h"
 #include "report/image.h"
@@ -94,12 +95,13 @@ class PdfDocument {
   HPDF_Font font(PdfFont f) {
     HPDF_Font& slot = fonts_[static_cast<int>(f)];
     if (slot) return slot;
-    const char* path = f == PdfFont::kBold   ? build::kFontBold
-                       : f == PdfFont::kMono ? build::kFontMono
-                                             : build::kFontRegular;
+    const std::string path = fontFile(f == PdfFont::kBold   ? FontFace::kBold
+                                      : f == PdfFont::kMono ? FontFace::kMono
+                                                            : FontFace::kRegular)
+                                 .string();
     if (!fs::exists(path))
       throwIo(std::string("font file '") + path + "' not found (package fonts-dejavu-core)");
-    const char* name = HPDF_LoadTTFontFromFile(doc_, path, HPDF_TRUE);
+    const char* name = HPDF_LoadTTFontFromFile(doc_, path.c_str(), HPDF_TRUE);
     check(std::string("loading font '") + path + "'");
     slot = HPDF_GetFont(doc_, name, "UTF-8");
     check(std::string("selecting font '") + path + "'");
