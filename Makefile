@@ -1,12 +1,13 @@
 # skinbot build wrapper. The two set-up commands of the README:
 #   make demo   installs dependencies, builds the skinbot command (Release), runs the beetle walk scenario
 #   make test   installs dependencies, builds, runs the test suite
+#   make package  builds the command and its libraries, writes the Debian package into $(BUILD_DIR)
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 DEMO_OUT ?= runs/beetle_walk
 CTEST_ARGS ?=
 
-.PHONY: all deps configure build build-cli demo test bench format clean
+.PHONY: all deps configure build build-cli demo test package bench format clean
 
 all: build
 
@@ -30,6 +31,10 @@ demo: build-cli
 # put $(JOBS) x $(JOBS) busy threads on $(JOBS) cores, spinning in the kernel.
 test: build
 	@cd $(BUILD_DIR) && OPENBLAS_NUM_THREADS=1 ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
+
+# CPack (cmake/SkinbotInstall.cmake): only what the package holds is built, not the tests.
+package: build-cli
+	@cd $(BUILD_DIR) && cpack -G DEB
 
 bench: build
 	@for b in $(BUILD_DIR)/tests/bench/bench_*; do [ -x "$$b" ] && OPENBLAS_NUM_THREADS=$(JOBS) $$b; done

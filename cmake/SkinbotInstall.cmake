@@ -72,11 +72,17 @@ The skinbot command designs the skeleton, skin, printed parts and molds of a
 skinned quadruped robot, plans its motion with the skin attached and writes
 reports, videos, servo programs and printable parts. The package also holds
 the skinbot libraries, their headers and CMake package (find_package(skinbot)).")
-# The shared-library dependencies are read from the binaries (dpkg-shlibdeps: Debian package
-# names with minimum versions); the headers' own dependencies (a consumer's find_dependency)
-# are declared.
-set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "libeigen3-dev (>= 3.3), nlohmann-json3-dev (>= 3)")
+# Depends, declared as Debian 12 package names: the packages of the shared libraries the
+# command and the libraries link (their DT_NEEDED entries; tests/install/package_test.cpp
+# resolves each with dpkg -S and fails naming any that no listed package provides), then the
+# headers' own dependencies (a consumer's find_dependency). Declared rather than read by
+# dpkg-shlibdeps, which took 18-30 s of the test's 21 s on this machine (cpack without it:
+# 1.8 s); the price is no minimum versions and a list to update for another Debian release.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS
+    "libc6, libstdc++6, libgcc-s1, coinor-libipopt1v5, libcholmod3, libgmp10, libmpfr6, \
+libhpdf-2.3.0, libopencv-core406, libopencv-imgcodecs406, libopencv-imgproc406, \
+libopencv-videoio406, libosmesa6, libtomlplusplus3, libeigen3-dev (>= 3.3), \
+nlohmann-json3-dev (>= 3)")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "ffmpeg")
 set(CPACK_DEBIAN_COMPRESSION_TYPE gzip)
 include(CPack)

@@ -74,10 +74,6 @@ TEST(Package, DebHoldsCommandLibrariesDataAndDeclaresDebianDependencies) {
   r = run(query);
   EXPECT_EQ(r.code, 0) << "Depends names a package dpkg does not know: " << depends << "\n"
                        << r.output;
-  for (const char* needed : {"libeigen3-dev", "nlohmann-json3-dev", "coinor-libipopt", "libcholmod",
-                             "libosmesa6", "libhpdf", "libopencv-core", "libtomlplusplus"})
-    EXPECT_NE(depends.find(needed), std::string::npos) << needed << " not in " << depends;
-
   // Unpacked anywhere, the command finds its libraries and data under the unpacked tree.
   const fs::path root = t / "root";
   r = run("dpkg-deb -x " + deb.string() + " " + root.string());
@@ -88,5 +84,38 @@ TEST(Package, DebHoldsCommandLibrariesDataAndDeclaresDebianDependencies) {
   EXPECT_NE(r.output.find("data directory: " + (root / "usr/share/skinbot").string()),
             std::string::npos)
       << r.output;
+
+  // Every shared library the packaged binaries need (DT_NEEDED, other than the package's own)
+  // comes from a package that Depends names: dpkg -S finds the package of each soname.
+  std::string needed_cmd = "for f in " + (root / "usr/bin/skinbot").string() + " " +
+                           (root / "usr/lib").string() +
+                           "/libskinbot_*.so; do readelf -d $f; done | sed -n "
+                           "'s/.*(NEEDED).*\\[\\(.*\\)\\]/\\1/p' | sort -u";
+  r = run(needed_cmd);
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::vector<std::string> sonames;
+  {
+    std::istringstream in(r.output);
+    for (std::string l; std::getline(in, l);)
+      if (!l.empty() && l.rfind("libskinbot_", 0) != 0) sonames.push_back(l);
+  }
+  ASSERT_GE(sonames.size(), 10u) << r.output;
+  std::string search = "dpkg -S";
+  for (const auto& so : sonames) search += " '*/" + so + "'";
+  r = run(search);
+  const std::regex owner_re(
+      "^([a-z0-9][a-z0-9+.-]+)(?::amd64)?: (/usr)?/lib(64|/x86_64-linux-gnu)?/(\\S+)$");
+  for (const auto& so : sonames) {
+    bool declared = false;
+    std::istringstream in(r.output);
+    for (std::string l; std::getline(in, l);) {
+      std::smatch m;
+      if (!std::regex_match(l, m, owner_re) || fs::path(m[4].str()).filename() != so) continue;
+      for (const auto& n : names) declared = declared || n == m[1].str();
+    }
+    EXPECT_TRUE(declared) << so << " is needed but no package in Depends provides it\nDepends: "
+                          << depends << "\ndpkg -S:\n"
+                          << r.output;
+  }
   fs::remove_all(t);
 }
