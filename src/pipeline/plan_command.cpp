@@ -330,6 +330,7 @@ int planCommand(const PlanArgs& args) {
   json timings = stageTimesJson(times);
   timings["total"] = std::round((nowSeconds() - t_start) * 1000.0) / 1000.0;
   summary["timings_s"] = timings;
+  summary["schema_version"] = 1;  // docs/schemas/plan.schema.json
   io::writeFileAtomic(out / "summary.json", summary.dump(2) + "\n");
   log::setFileSink("");
   std::printf("%s\n", fs::absolute(out).lexically_normal().string().c_str());

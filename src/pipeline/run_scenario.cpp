@@ -282,6 +282,7 @@ int runCommand(const RunArgs& args) {
   json timings = stageTimesJson(times);
   timings["total"] = std::round((nowSeconds() - t_start) * 1000.0) / 1000.0;
   summary["timings_s"] = timings;
+  summary["schema_version"] = 1;  // docs/schemas/run.schema.json
   io::writeFileAtomic(out / "summary.json", summary.dump(2) + "\n");
   log::info("run directory: " + fs::absolute(out).lexically_normal().string());
   log::setFileSink("");

@@ -210,6 +210,7 @@ int simulateCommand(const SimulateArgs& args) {
     writeSimulationReport(out, rec, summary, sr.design.robot, sc.description, weight_n, stress_hi);
   }
   summary["timings_s"] = stageTimesJson(times);
+  summary["schema_version"] = 1;  // docs/schemas/simulate.schema.json
   io::writeFileAtomic(out / "summary.json", summary.dump(2) + "\n");
   log::setFileSink("");
   std::printf("%s\n", fs::absolute(out).lexically_normal().string().c_str());

@@ -1,6 +1,7 @@
 #pragma once
 // Helpers of the end-to-end tests of the commands (tests/pipeline, tests/cli): run the skinbot
 // binary, make a fresh temporary directory, read and write files, a small scenario.
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <array>
@@ -18,14 +19,52 @@ struct CliResult {
   std::string output;  ///< stdout and stderr together
 };
 
-/// Runs `skinbot ARGS` and captures its output.
+#ifndef SKINBOT_PYTHON3
+#define SKINBOT_PYTHON3 "/usr/bin/python3"  // Debian's, where python3-jsonschema installs
+#endif
+
+/// Validates `summary` (written by `skinbot <command>`) against docs/schemas/<command>.schema.json
+/// with docs/schemas/validate_summary.py (python3-jsonschema); a failure of the calling test
+/// names every key that does not match.
+inline void expectSummaryMatchesSchema(const std::string& command,
+                                       const std::filesystem::path& summary) {
+  const std::string cmd = std::string(SKINBOT_PYTHON3) +
+                          " '" SKINBOT_SOURCE_DIR "/docs/schemas/validate_summary.py' " + command +
+                          " '" + summary.string() + "' 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  const int status = pclose(p);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+      << "summary.json does not match docs/schemas/" << command << ".schema.json:\n"
+      << out;
+}
+
+/// Runs `skinbot ARGS` and captures its output. When ARGS is a design, run, simulate or plan
+/// command with --out DIR and it wrote DIR/summary.json, the summary is checked against its
+/// schema (expectSummaryMatchesSchema): every summary the test suite writes is validated.
 inline CliResult runSkinbot(const std::string& args) {
+  namespace fs = std::filesystem;
+  const auto started = fs::file_time_type::clock::now();
   const std::string cmd = std::string(SKINBOT_BINARY) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
   while (size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
   const int status = pclose(p);
+  std::istringstream words(args);
+  std::string command, w, out_dir;
+  words >> command;
+  while (words >> w)
+    if (w == "--out") words >> out_dir;
+  if ((command == "design" || command == "run" || command == "simulate" || command == "plan") &&
+      !out_dir.empty()) {
+    const fs::path summary = fs::path(out_dir) / "summary.json";
+    std::error_code ec;
+    if (fs::exists(summary, ec) && fs::last_write_time(summary, ec) >= started)
+      expectSummaryMatchesSchema(command, summary);
+  }
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
