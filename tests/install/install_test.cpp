@@ -66,6 +66,9 @@ TEST(Install, MovedPrefixRunsTheCommandAndBuildsTheReadmeConsumer) {
   EXPECT_GT(fs::file_size(design / "report.pdf"), 10000u);
   EXPECT_TRUE(fs::exists(design / "robot/meshes/torso.stl"));
   EXPECT_TRUE(fs::exists(design / "robot/meshes/torso_bracing.stl"));
+  r = run("/usr/bin/python3 " SKINBOT_SOURCE_DIR "/docs/schemas/validate_summary.py design " +
+          (design / "summary.json").string());
+  EXPECT_EQ(r.code, 0) << r.output;
   // The designed URDF (parts, bracing units and servos as meshes) parses with urdfdom.
   r = run(std::string(SKINBOT_CHECK_URDF) + " " + (design / "robot/beetle.urdf").string());
   EXPECT_EQ(r.code, 0) << r.output;
