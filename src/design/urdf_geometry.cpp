@@ -86,18 +86,17 @@ io::UrdfGeometry urdfGeometry(const RobotSpec& robot, const std::vector<LinkPart
   return g;
 }
 
-std::filesystem::path writeRobotUrdf(const RobotSpec& robot, const std::vector<LinkPart>& parts,
-                                     const std::vector<BracingUnit>& bracings,
-                                     const std::filesystem::path& robot_dir) {
+void writeRobotUrdf(const RobotSpec& robot, const std::vector<LinkPart>& parts,
+                    const std::vector<BracingUnit>& bracings,
+                    const std::filesystem::path& urdf_file) {
   std::vector<UrdfMeshFile> files;
   const io::UrdfGeometry g = urdfGeometry(robot, parts, bracings, "meshes", &files);
   const std::string urdf = io::toUrdf(toMultibodyModel(robot), robot.name, g);
+  const std::filesystem::path dir = urdf_file.parent_path();
   for (const UrdfMeshFile& f : files)
-    io::writeFileAtomic(robot_dir / f.relative_path,
+    io::writeFileAtomic(dir / f.relative_path,
                         io::meshToBinaryStl(f.mesh_L, "skinbot " + f.relative_path));
-  const std::filesystem::path path = robot_dir / (robot.name + ".urdf");
-  io::writeFileAtomic(path, urdf);
-  return path;
+  io::writeFileAtomic(urdf_file, urdf);
 }
 
 std::filesystem::path writeRobotUrdf(const DesignedRobot& d,
@@ -108,7 +107,9 @@ std::filesystem::path writeRobotUrdf(const DesignedRobot& d,
     parts.push_back(l.part);
     if (l.bracing) bracings.push_back(*l.bracing);
   }
-  return writeRobotUrdf(d.robot, parts, bracings, robot_dir);
+  const std::filesystem::path path = robot_dir / (d.robot.name + ".urdf");
+  writeRobotUrdf(d.robot, parts, bracings, path);
+  return path;
 }
 
 }  // namespace skinbot::design

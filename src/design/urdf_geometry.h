@@ -39,16 +39,15 @@ io::UrdfGeometry urdfGeometry(const RobotSpec& robot, const std::vector<LinkPart
                               const std::vector<BracingUnit>& bracings, const std::string& mesh_dir,
                               std::vector<UrdfMeshFile>* files);
 
-/// Writes `<robot_dir>/<robot.name>.urdf` (io::toUrdf of toMultibodyModel(robot) with
-/// urdfGeometry) and its meshes under `<robot_dir>/meshes/` (binary STL, atomically).
-/// Returns the URDF's path. Throws as urdfGeometry, and Error(kIo) when a file cannot be
-/// written.
-std::filesystem::path writeRobotUrdf(const RobotSpec& robot, const std::vector<LinkPart>& parts,
-                                     const std::vector<BracingUnit>& bracings,
-                                     const std::filesystem::path& robot_dir);
+/// Writes `urdf_file` (io::toUrdf of toMultibodyModel(robot) with urdfGeometry) and its
+/// meshes under `<urdf_file's folder>/meshes/` (binary STL, atomically). Throws as
+/// urdfGeometry, and Error(kIo) when a file cannot be written.
+void writeRobotUrdf(const RobotSpec& robot, const std::vector<LinkPart>& parts,
+                    const std::vector<BracingUnit>& bracings,
+                    const std::filesystem::path& urdf_file);
 
-/// writeRobotUrdf of a designed robot: d.robot (the parts' masses) with its printed parts and
-/// bracing units.
+/// writeRobotUrdf of a designed robot into `<robot_dir>/<name>.urdf`: d.robot (the parts'
+/// masses) with its printed parts and bracing units. Returns the URDF's path.
 std::filesystem::path writeRobotUrdf(const DesignedRobot& d,
                                      const std::filesystem::path& robot_dir);
 

@@ -80,7 +80,8 @@ TEST(DesignUrdf, CollisionBoxesBoundEveryVisualMesh) {
 
 TEST(DesignUrdf, CheckUrdfAcceptsItAndMujocoLoadsTheGeometry) {
   const fs::path dir = freshDir("beetle");
-  const fs::path urdf = design::writeRobotUrdf(beetle(), beetleParts(), {}, dir);
+  const fs::path urdf = dir / "beetle.urdf";
+  design::writeRobotUrdf(beetle(), beetleParts(), {}, urdf);
   int code = 0;
   const std::string out = shell(std::string(SKINBOT_CHECK_URDF) + " " + urdf.string(), &code);
   EXPECT_EQ(code, 0) << out;
