@@ -61,9 +61,8 @@ int main(int argc, char** argv) {
 
   pipeline::PlanArgs plan;
   auto* plan_cmd = app.add_subcommand(
-      "plan",
-      "plan the motion (space-time, kinematic-only baseline), check both in the full "
-      "simulation, write the servo program, Arduino sketch, report and video");
+      "plan", "plan the motion (space-time, kinematic-only baseline), check both in the full "
+              "simulation, write the servo program, Arduino sketch, report and video");
   plan_cmd->add_option("scenario", plan.scenario, "scenario TOML with a [motion] table")
       ->required();
   plan_cmd->add_option("--out", plan.out_dir, "run directory (default: runs/<scenario name>_plan)");
