@@ -99,6 +99,7 @@ std::vector<Vec3> legDirections(const ConfigSection& sk, const std::string& key,
   return out;
 }
 
+
 /// Reads the body mesh through the intake (repairs what it can, explains what it cannot)
 /// and brings it into the world frame in metres. With up_axis/forward_axis given the mesh
 /// is rotated (forward -> +x, up -> +z, y = z x x), scaled (length_m along x, or scale),
@@ -287,7 +288,8 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
     {
       Vec3 m = r.motor.size_m;
       std::sort(m.data(), m.data() + 3);
-      eo.servo_fit_radius_m = e.boolean("fit_servos", true) ? 0.5 * std::hypot(m[0], m[1]) : 0.0;
+      eo.servo_fit_radius_m =
+          e.boolean("fit_servos", true) ? 0.5 * std::hypot(m[0], m[1]) : 0.0;
       eo.min_joint_spacing_m = m[2];
     }
     if (sk.has("leg_link_widths_m"))
