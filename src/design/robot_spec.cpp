@@ -7,7 +7,7 @@
 #include <numbers>
 #include <tuple>
 
-#include "core/build_config.h"
+#include "core/data_dir.h"
 #include "core/error.h"
 #include "design/folding_regions.h"
 #include "design/skeletal_line.h"
@@ -163,12 +163,7 @@ double RobotSpec::skeletonMassKg() const {
   return m;
 }
 
-fs::path dataDir() {
-  if (const char* env = std::getenv("SKINBOT_DATA_DIR"); env && *env) return env;
-  const fs::path src = build::kSourceDir;
-  if (fs::exists(src / "robots")) return src;
-  return build::kInstallDataDir;
-}
+fs::path dataDir() { return skinbot::dataDir(); }
 
 fs::path resolveRobotFile(const std::string& ref, const fs::path& base_dir) {
   fs::path p = ref;
