@@ -97,6 +97,14 @@ int main(int argc, char** argv) {
                      "directories: copy ACTUAL's new or changed images into EXPECTED (refresh "
                      "the goldens) instead of comparing");
 
+  pipeline::CompareArgs cmp;
+  auto* cmp_cmd = app.add_subcommand(
+      "compare", "compare earlier runs side by side: comparison.pdf (curves on shared axes, "
+                 "figures with differences) and comparison.mp4 (videos side by side)");
+  cmp_cmd->add_option("run_dirs", cmp.run_dirs, "run directories (e.g. of skinbot simulate)")
+      ->required();
+  cmp_cmd->add_option("--out", cmp.out_dir, "directory to write (default: runs/comparison)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -113,6 +121,7 @@ int main(int argc, char** argv) {
     if (*check_cmd) return pipeline::checkMeshCommand(check);
     if (*urdf_cmd) return pipeline::urdfCommand(urdf);
     if (*diff_cmd) return pipeline::imgdiffCommand(diff);
+    if (*cmp_cmd) return pipeline::compareCommand(cmp);
   } catch (const Error& e) {
     std::fprintf(stderr, "skinbot: error: %s\n", e.what());
     return e.kind() == ErrorKind::kCheckFailed ? 1 : 2;

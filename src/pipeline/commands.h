@@ -3,6 +3,7 @@
 /// Each returns the process exit code: 0 ok, 1 a requested check failed, and throws
 /// skinbot::Error for bad input or failures (the CLI maps those to 2).
 #include <string>
+#include <vector>
 
 namespace skinbot::pipeline {
 
@@ -68,5 +69,12 @@ struct ImgdiffArgs {
   bool update = false;  ///< directory mode: copy ACTUAL's changed or new images into EXPECTED
 };
 int imgdiffCommand(const ImgdiffArgs& args);
+
+struct CompareArgs {
+  std::vector<std::string> run_dirs;  ///< earlier run directories (skinbot simulate / variants)
+  std::string out_dir;                ///< where comparison.pdf and comparison.mp4 go
+};
+/// Writes the comparison report of earlier runs (pipeline/compare.h).
+int compareCommand(const CompareArgs& args);
 
 }  // namespace skinbot::pipeline

@@ -28,6 +28,7 @@
 #include "pipeline/commands.h"
 #include "pipeline/robot_summary.h"
 #include "pipeline/scenario.h"
+#include "pipeline/variants.h"
 #include "report/image.h"
 #include "report/pdf/pdf_writer.h"
 #include "report/render/renderer.h"
@@ -70,11 +71,19 @@ report::render::Camera orbitCamera(const report::render::Camera& base, double an
 }  // namespace
 
 int runCommand(const RunArgs& args) {
+  // A scenario with [[variant]] tables runs each variant (pipeline/variants.h): simulated when
+  // it has a [simulation] table, else as below.
+  if (scenarioHasVariants(args.scenario))
+    return runVariants(args.scenario, args.out_dir, VariantStage::kAuto);
+  const Scenario sc = loadScenario(args.scenario);
+  return runScenario(sc, args.out_dir.empty() ? fs::path("runs") / sc.name : fs::path(args.out_dir));
+}
+
+int runScenario(const Scenario& sc, const fs::path& out) {
   StageTimes times;
   const double t_start = nowSeconds();
 
   // ---- validate all input before writing anything ----
-  const Scenario sc = loadScenario(args.scenario);
   const design::RobotSpec robot = design::loadRobot(sc.robot_file);
   const mesh::MeshReport body_report = mesh::checkMesh(robot.body_mesh);
   if (!body_report.watertight()) {
@@ -83,7 +92,6 @@ int runCommand(const RunArgs& args) {
     throwBadInput("body mesh '" + robot.body.mesh.string() + "' of robot '" + robot.name +
                   "' is not watertight: " + why);
   }
-  const fs::path out = args.out_dir.empty() ? fs::path("runs") / sc.name : fs::path(args.out_dir);
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throwIo("cannot create run directory '" + out.string() + "': " + ec.message());

@@ -37,8 +37,13 @@ void sampleTargetsCsv(const io::ConfigSection& m, const std::filesystem::path& r
 }  // namespace
 
 Scenario loadScenario(const std::filesystem::path& file) {
-  const io::ConfigDoc doc = io::loadToml(file);
+  return loadScenarioDoc(io::loadToml(file));
+}
+
+Scenario loadScenarioDoc(const io::ConfigDoc& doc) {
+  const std::filesystem::path& file = doc.file;
   const io::ConfigSection root(doc);
+  (void)root.tables("variant", true);  // validated by pipeline/variants
   Scenario s;
   s.file = file;
   const io::ConfigSection sc = root.section("scenario");
@@ -111,6 +116,7 @@ Scenario loadScenario(const std::filesystem::path& file) {
     w.youngs_modulus_pa = sim.number("youngs_modulus_pa", 1e3, 1e11);
   w.gravity = sim.boolean("gravity", w.gravity);
   w.contact = sim.boolean("contact", w.contact);
+  w.fixed_root = sim.boolean("fixed_root", w.fixed_root);
   w.friction_mu = sim.number("friction_mu", 0.0, 5.0, w.friction_mu);
   w.kp_nm_per_rad = sim.number("kp_nm_per_rad", 1e-3, 1e5, w.kp_nm_per_rad);
   w.kd_nms_per_rad = sim.number("kd_nms_per_rad", 0.0, 1e4, w.kd_nms_per_rad);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/types.h"
+#include "io/config.h"
 #include "motion/alternation/alternation_options.h"
 #include "motion/motion_spec.h"
 
@@ -39,6 +40,9 @@ struct SimulationWish {
   std::optional<double> youngs_modulus_pa;
   bool gravity = true;
   bool contact = true;
+  /// Hold the root (torso) fixed at its rest pose: after every step the floating root's pose
+  /// is reset and its velocity zeroed, so only the skin and the motors act on the joints.
+  bool fixed_root = false;
   double friction_mu = 0.8;     ///< [0, 5]
   double kp_nm_per_rad = 20.0;  ///< servo gains
   double kd_nms_per_rad = 0.3;
@@ -81,5 +85,8 @@ struct Scenario {
 /// joint names, and the CSV is sampled at every plan frame (MotionSpec::targets_rad); a
 /// CSV-only motion (no `gait`) lasts until the CSV's last row unless duration_s is given.
 Scenario loadScenario(const std::filesystem::path& file);
+/// As loadScenario, from an already parsed document (e.g. a [[variant]] merged into its
+/// scenario, pipeline/variants.h). The root's `variant` tables are left to pipeline/variants.
+Scenario loadScenarioDoc(const io::ConfigDoc& doc);
 
 }  // namespace skinbot::pipeline

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 
 #include "core/build_config.h"
 #include "core/error.h"
@@ -26,6 +27,7 @@
 #include "pipeline/skin_collisions.h"
 #include "pipeline/skinned_robot.h"
 #include "pipeline/step_recorder.h"
+#include "pipeline/variants.h"
 
 namespace skinbot::pipeline {
 namespace fs = std::filesystem;
@@ -41,6 +43,8 @@ struct LoopResult {
   SimulationRecord rec;
   int steps_requested = 0;
   std::string failure;
+  /// targets.csv: per step the servo targets / imposed angles (rad); empty for torque drive.
+  std::ostringstream targets_csv;
 };
 
 LoopResult runSteps(const Scenario& sc, const SkinnedRobot& sr, cp::CoupledData& data,
@@ -63,12 +67,24 @@ LoopResult runSteps(const Scenario& sc, const SkinnedRobot& sr, cp::CoupledData&
   newton.max_iterations = w.newton_iterations;
   mb::Data mbd(model.skeleton);
   startRecord(out.rec, robot);
+  if (drive != cp::JointDrive::kTorque) {
+    out.targets_csv << "time_s";
+    for (const auto& l : robot.links)
+      if (l.parent >= 0) out.targets_csv << "," << l.joint_name << "_target_rad";
+    out.targets_csv << "\n";
+  }
   for (int s = 0; s < out.steps_requested; ++s) {
     const double t_next = (s + 1) * model.timestep_s;
     if (drive == cp::JointDrive::kTorque)
       act.torque_nm = table ? table->at(t_next) : VecX::Zero(nj);
     else
       act.target_rad = table ? table->at(t_next) : rest_angles;
+    if (drive != cp::JointDrive::kTorque) {
+      out.targets_csv << t_next;
+      for (Eigen::Index j = 0; j < act.target_rad.size(); ++j)
+        out.targets_csv << "," << act.target_rad[j];
+      out.targets_csv << "\n";
+    }
     cp::CoupledStepReport rep;
     try {
       rep = cp::coupledStep(model, data, act, newton);
@@ -78,6 +94,10 @@ LoopResult runSteps(const Scenario& sc, const SkinnedRobot& sr, cp::CoupledData&
       log::error("simulation stopped: " + out.failure + "; keeping the " + std::to_string(s) +
                  " steps done");
       break;
+    }
+    if (w.fixed_root) {  // [simulation] fixed_root: the torso held at its rest pose
+      data.q.head<7>() = sr.q0.head<7>();
+      data.v.head<6>().setZero();
     }
     const StepMeasures m = cp::measureStep(model, data, mbd);
     recordStep(out.rec, t_next, data, rep, m);
@@ -133,6 +153,9 @@ json simulationSummary(const Scenario& sc, const SkinnedRobot& sr, cp::CoupledDa
   s["skin_stress_p99_pa"] = stress_hi;
   s["root_drift_m"] = (data.q.head<3>() - sr.q0.head<3>()).norm();
   s["root_drop_m"] = sr.q0[2] - data.q[2];
+  s["fixed_root"] = sc.simulation.fixed_root;
+  s["contact"] = sc.simulation.contact;
+  s["gravity"] = sc.simulation.gravity;
   if (!sc.simulation.gravity && !sc.simulation.contact) {
     Vec3 p1, L1;
     cp::totalMomentum(model, data, p1, L1);
@@ -142,22 +165,63 @@ json simulationSummary(const Scenario& sc, const SkinnedRobot& sr, cp::CoupledDa
   s["failure"] = loop.failure.empty() ? json(nullptr) : json(loop.failure);
   s["outputs"] = {{"frames_csv", "frames.csv"},
                   {"skin_positions", "skin_positions.bin"},
+                  {"snapshots_csv", "snapshots.csv"},
+                  {"targets_csv", "targets.csv"},
                   {"video", "video/simulation.mp4"},
                   {"report", "report.pdf"}};
   return s;
 }
 
+/// snapshots.csv: per video snapshot the joint targets (rad; the rest angles when the targets
+/// are "rest"), the peak von Mises stress of the outer skin (Pa), where it is (m) and the motor
+/// joint nearest to it. `skinbot compare` reads it.
+std::string snapshotsCsv(const SimulationRecord& rec, const design::RobotSpec& robot,
+                         const std::optional<JointTargets>& table, const VecX& rest_angles) {
+  std::ostringstream csv;
+  csv.precision(9);
+  std::vector<std::string> motor_names;
+  csv << "time_s";
+  for (const auto& l : robot.links)
+    if (l.parent >= 0) csv << "," << l.joint_name << "_target_rad";
+  for (const auto& l : robot.links)
+    if (l.motor) motor_names.push_back(l.joint_name);
+  csv << ",stress_max_pa,stress_peak_x_m,stress_peak_y_m,stress_peak_z_m,stress_peak_near\n";
+  for (const FrameSnapshot& f : rec.frames) {
+    csv << f.t_s;
+    const VecX target = table ? table->at(f.t_s) : rest_angles;
+    for (Eigen::Index j = 0; j < target.size(); ++j) csv << "," << target[j];
+    Eigen::Index peak = 0;
+    const double smax = f.stress_pa.size() ? f.stress_pa.maxCoeff(&peak) : 0.0;
+    const Vec3 p = f.stress_pa.size() ? Vec3(f.outer.row(peak).transpose()) : Vec3::Zero();
+    std::string near = "-";
+    double best = 1e300;
+    for (size_t k = 0; k < f.joints.size() && k < motor_names.size(); ++k)
+      if ((f.joints[k] - p).norm() < best) {
+        best = (f.joints[k] - p).norm();
+        near = motor_names[k];
+      }
+    csv << "," << smax << "," << p.x() << "," << p.y() << "," << p.z() << "," << near << "\n";
+  }
+  return csv.str();
+}
+
 }  // namespace
 
 int simulateCommand(const SimulateArgs& args) {
-  StageTimes times;
+  if (scenarioHasVariants(args.scenario))
+    return runVariants(args.scenario, args.out_dir, VariantStage::kSimulate);
   const Scenario sc = loadScenario(args.scenario);
+  const fs::path out =
+      args.out_dir.empty() ? fs::path("runs") / (sc.name + "_sim") : fs::path(args.out_dir);
+  return simulateScenario(sc, out);
+}
+
+int simulateScenario(const Scenario& sc, const fs::path& out) {
+  StageTimes times;
   const design::RobotSpec robot = design::loadRobot(sc.robot_file);
   const SimulationWish& w = sc.simulation;
   std::optional<JointTargets> table;
   if (w.targets != "rest") table = readJointTargets(w.targets_file, robot);
-  const fs::path out =
-      args.out_dir.empty() ? fs::path("runs") / (sc.name + "_sim") : fs::path(args.out_dir);
 
   SkinnedRobot sr = [&] {
     ScopedStage st(times, "skin_and_glue");
@@ -196,6 +260,10 @@ int simulateCommand(const SimulateArgs& args) {
   const SimulationRecord& rec = loop.rec;
   io::writeFileAtomic(out / "frames.csv", rec.csv.str());
   writeSkinPositions(out / "skin_positions.bin", rec, model.skin.numVertices());
+  if (sc.simulation.drive != "torque")
+    io::writeFileAtomic(out / "targets.csv", loop.targets_csv.str());
+  io::writeFileAtomic(out / "snapshots.csv",
+                      snapshotsCsv(rec, robot, table, sr.q0.tail(model.skeleton.numJoints())));
 
   const double stress_hi = stressRangePa(rec);
   json summary = simulationSummary(sc, sr, data, loop, e0, p0, stress_hi);
