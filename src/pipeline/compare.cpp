@@ -17,6 +17,7 @@
 #include "io/atomic_file.h"
 #include "pipeline/commands.h"
 #include "pipeline/robot_summary.h"
+#include "report/format_quantity.h"
 #include "report/image.h"
 #include "report/pdf/pdf_writer.h"
 #include "report/plot/line_plot.h"
@@ -188,6 +189,8 @@ void writeComparisonVideo(const std::vector<RunData>& runs, const fs::path& file
       }
       const bool held = f >= r.video.size();
       std::string label = r.run.name;
+      if (r.summary.contains("youngs_modulus_pa") && r.summary["youngs_modulus_pa"].is_number())
+        label += ", E = " + report::formatQuantity(r.summary["youngs_modulus_pa"].get<double>(), "Pa");
       if (held) label += " (stopped: " + (r.run.error.empty() ? "no more frames" : r.run.error) + ")";
       panels.push_back(labelled(r.video[std::min(f, r.video.size() - 1)], label, t));
     }
