@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "pipeline/cli_util.h"
@@ -75,6 +76,25 @@ TEST(Variants, TwoVariantsAndAFailedOneGiveTheComparisonThenCompareRereadsThem) 
   const auto stiff = nlohmann::json::parse(skinbot::test::readText(d / "out/stiff/summary.json"));
   EXPECT_DOUBLE_EQ(stiff["youngs_modulus_pa"].get<double>(), 9e7);
   EXPECT_TRUE(stiff["fixed_root"].get<bool>());
+  // fixed_root: the root pose of every step is the rest pose (frames.csv columns 1-7).
+  {
+    std::istringstream rows(skinbot::test::readText(d / "out/soft/frames.csv"));
+    std::string line, first;
+    std::getline(rows, line);  // header
+    int n = 0;
+    while (std::getline(rows, line)) {
+      const std::string root = line.substr(line.find(','));
+      std::string pose;
+      std::istringstream cells(root.substr(1));
+      for (int k = 0; k < 7 && std::getline(cells, pose, ','); ++k) first += n == 0 ? pose + "," : "";
+      std::string again;
+      std::istringstream c2(root.substr(1));
+      for (int k = 0; k < 7 && std::getline(c2, pose, ','); ++k) again += pose + ",";
+      EXPECT_EQ(again, first) << "step " << n;
+      ++n;
+    }
+    EXPECT_EQ(n, 4);
+  }
   // The stiffer skin lets the ankle turn less (frames.csv of both, via comparison.json).
   const auto c = nlohmann::json::parse(skinbot::test::readText(d / "out/comparison.json"));
   EXPECT_EQ(c["joint"], "front_left_ankle");
