@@ -298,7 +298,8 @@ void writeComparison(const std::vector<ComparedRun>& runs_in, const fs::path& ou
     if (!r.run.error.empty()) failed.push_back({{"name", r.run.name}, {"error", r.run.error}});
     const json& s = r.summary;
     for (const char* k : {"youngs_modulus_pa", "skin_vertices", "torque_limit_nm",
-                          "steps_with_saturated_torque", "step_time_ms_median", "skin_stress_p99_pa"})
+                          "steps_with_saturated_torque", "step_time_ms_median", "skin_stress_p99_pa",
+                          "steps_newton_not_converged"})
       row[k] = s.contains(k) ? s[k] : json(nullptr);
     if (s.contains("steps") && s.contains("steps_requested"))
       row["steps"] = std::to_string(s["steps"].get<int>()) + " / " +
