@@ -100,8 +100,8 @@ std::vector<report::Image> readVideo(const fs::path& file, double* fps) {
     log::warn("comparison: cannot read '" + file.string() + "': " + e.what());
     return frames;
   }
-  const auto r = report::video::runProgram(
-      {"ffmpeg", "-v", "error", "-i", file.string(), "-f", "rawvideo", "-pix_fmt", "rgb24", "pipe:1"});
+  const auto r = report::video::runProgram({"ffmpeg", "-v", "error", "-i", file.string(), "-f",
+                                            "rawvideo", "-pix_fmt", "rgb24", "pipe:1"});
   if (!r.launched || r.exit_code != 0) {
     log::warn("comparison: ffmpeg could not decode '" + file.string() + "': " + r.err);
     return frames;
@@ -109,8 +109,8 @@ std::vector<report::Image> readVideo(const fs::path& file, double* fps) {
   const size_t bytes = static_cast<size_t>(info.width) * info.height * 3;
   for (size_t off = 0; bytes > 0 && off + bytes <= r.out.size(); off += bytes) {
     report::Image img(info.width, info.height);
-    std::copy(r.out.begin() + static_cast<long>(off), r.out.begin() + static_cast<long>(off + bytes),
-              img.rgb.begin());
+    std::copy(r.out.begin() + static_cast<long>(off),
+              r.out.begin() + static_cast<long>(off + bytes), img.rgb.begin());
     frames.push_back(std::move(img));
   }
   *fps = info.fps;
@@ -155,7 +155,8 @@ report::Series series(const Csv& c, int xi, int yi, double scale, const std::str
 
 /// The frame with a white band above it carrying the run's label and the time.
 report::Image labelled(const report::Image& frame, const std::string& label, double t_s) {
-  const int band = 2 * static_cast<int>(std::ceil(1.4 * report::video::panelTextHeight(frame.height)));
+  const int band =
+      2 * static_cast<int>(std::ceil(1.4 * report::video::panelTextHeight(frame.height)));
   report::Image out(frame.width, frame.height + band);
   std::copy(frame.rgb.begin(), frame.rgb.end(), out.rgb.begin() + 3L * frame.width * band);
   report::video::labelPanel(&out, label, t_s);
@@ -178,20 +179,30 @@ void writeComparisonVideo(const std::vector<RunData>& runs, const fs::path& file
   const int columns = runs.size() == 4 ? 2 : static_cast<int>(std::min<size_t>(runs.size(), 3));
   report::video::VideoWriter writer;
   bool opened = false;
+  // The time of frame f: the snapshot's own time (snapshots.csv) of the first run that has
+  // that frame, else f / fps.
+  auto frameTime = [&](size_t f) {
+    for (const RunData& r : runs)
+      if (r.snaps && f < r.snaps->rows() && r.snaps->index("time_s") >= 0)
+        return r.snaps->cols[r.snaps->index("time_s")][f];
+    return static_cast<double>(f) / fps;
+  };
   for (size_t f = 0; f < n; ++f) {
-    const double t = static_cast<double>(f) / fps;
+    const double t = frameTime(f);
     std::vector<report::Image> panels;
     for (const RunData& r : runs) {
       if (r.video.empty()) {
-        panels.push_back(labelled(report::Image(w, h, 235),
-                                  r.run.name + ": no video (" + r.run.error + ")", t));
+        panels.push_back(
+            labelled(report::Image(w, h, 235), r.run.name + ": no video (" + r.run.error + ")", t));
         continue;
       }
       const bool held = f >= r.video.size();
       std::string label = r.run.name;
       if (r.summary.contains("youngs_modulus_pa") && r.summary["youngs_modulus_pa"].is_number())
-        label += ", E = " + report::formatQuantity(r.summary["youngs_modulus_pa"].get<double>(), "Pa");
-      if (held) label += " (stopped: " + (r.run.error.empty() ? "no more frames" : r.run.error) + ")";
+        label +=
+            ", E = " + report::formatQuantity(r.summary["youngs_modulus_pa"].get<double>(), "Pa");
+      if (held)
+        label += " (stopped: " + (r.run.error.empty() ? "no more frames" : r.run.error) + ")";
       panels.push_back(labelled(r.video[std::min(f, r.video.size() - 1)], label, t));
     }
     report::Image frame = report::video::composeGrid(panels, columns, 8);
@@ -233,16 +244,20 @@ std::vector<ComparedRun> runsFromDirectories(const std::vector<std::string>& dir
     ComparedRun r;
     r.dir = p;
     r.name = fs::absolute(p).lexically_normal().filename().string();
-    if (r.name.empty()) r.name = fs::absolute(p).lexically_normal().parent_path().filename().string();
+    if (r.name.empty())
+      r.name = fs::absolute(p).lexically_normal().parent_path().filename().string();
     if (fs::exists(p / "error.txt")) {
       r.error = io::readFile(p / "error.txt");
-      while (!r.error.empty() && (r.error.back() == '\n' || r.error.back() == '\r')) r.error.pop_back();
+      while (!r.error.empty() && (r.error.back() == '\n' || r.error.back() == '\r'))
+        r.error.pop_back();
     } else if (!fs::exists(p / "summary.json")) {
       r.error = "no summary.json in '" + d + "'";
     } else {
       const json s = json::parse(io::readFile(p / "summary.json"), nullptr, false);
-      if (s.is_discarded()) r.error = "summary.json in '" + d + "' is not valid JSON";
-      else if (s.contains("failure") && s["failure"].is_string()) r.error = s["failure"];
+      if (s.is_discarded())
+        r.error = "summary.json in '" + d + "' is not valid JSON";
+      else if (s.contains("failure") && s["failure"].is_string())
+        r.error = s["failure"];
     }
     out.push_back(std::move(r));
   }
@@ -297,9 +312,9 @@ void writeComparison(const std::vector<ComparedRun>& runs_in, const fs::path& ou
                         : (r.run.expect == "infeasible" ? "failed as expected" : "failed");
     if (!r.run.error.empty()) failed.push_back({{"name", r.run.name}, {"error", r.run.error}});
     const json& s = r.summary;
-    for (const char* k : {"youngs_modulus_pa", "skin_vertices", "torque_limit_nm",
-                          "steps_with_saturated_torque", "step_time_ms_median", "skin_stress_p99_pa",
-                          "steps_newton_not_converged"})
+    for (const char* k :
+         {"youngs_modulus_pa", "skin_vertices", "torque_limit_nm", "steps_with_saturated_torque",
+          "step_time_ms_median", "skin_stress_p99_pa", "steps_newton_not_converged"})
       row[k] = s.contains(k) ? s[k] : json(nullptr);
     if (s.contains("steps") && s.contains("steps_requested"))
       row["steps"] = std::to_string(s["steps"].get<int>()) + " / " +
@@ -319,8 +334,7 @@ void writeComparison(const std::vector<ComparedRun>& runs_in, const fs::path& ou
         report::Series q = series(*r.frames, ti, qi, 1.0, r.run.name);
         q.colour = colour;
         torque.series.push_back(q);
-        row["torque_peak_nm"] =
-            std::max(columnMax(*r.frames, qi), -columnMin(*r.frames, qi));
+        row["torque_peak_nm"] = std::max(columnMax(*r.frames, qi), -columnMin(*r.frames, qi));
       }
     }
     if (r.targets && r.targets->rows() > 0) {
@@ -378,8 +392,10 @@ void writeComparison(const std::vector<ComparedRun>& runs_in, const fs::path& ou
       }
     }
     if (row.contains("reached_max_deg") && row.contains("target_max_deg")) {
-      row["short_max_deg"] = row["target_max_deg"].get<double>() - row["reached_max_deg"].get<double>();
-      row["short_min_deg"] = row["reached_min_deg"].get<double>() - row["target_min_deg"].get<double>();
+      row["short_max_deg"] =
+          row["target_max_deg"].get<double>() - row["reached_max_deg"].get<double>();
+      row["short_min_deg"] =
+          row["reached_min_deg"].get<double>() - row["target_min_deg"].get<double>();
     }
     if (!ref && r.run.error.empty() && row.contains("reached_max_deg")) {
       ref = &r;
@@ -427,19 +443,22 @@ void writeComparison(const std::vector<ComparedRun>& runs_in, const fs::path& ou
     for (json& e : *l) e["width"] = w;
   data["poses_max"] = poses_max;
   data["poses_min"] = poses_min;
-  data["has_video"] = std::any_of(runs.begin(), runs.end(), [](const RunData& r) { return !r.video.empty(); });
+  data["has_video"] =
+      std::any_of(runs.begin(), runs.end(), [](const RunData& r) { return !r.video.empty(); });
   if (data["has_video"].get<bool>()) writeComparisonVideo(runs, out / "comparison.mp4");
   const fs::path tpl = design::dataDir() / "report_templates" / "comparison_report.mustache";
   report::PdfOptions po;
   po.title = title + " — comparison";
   report::writeReportPdf(tpl, data, plots, out, out / "comparison.pdf", po);
-  io::writeFileAtomic(out / "comparison.json", json({{"joint", joint}, {"runs", rows}}).dump(2) + "\n");
+  io::writeFileAtomic(out / "comparison.json",
+                      json({{"joint", joint}, {"runs", rows}}).dump(2) + "\n");
 }
 
 int compareCommand(const CompareArgs& args) {
   if (args.run_dirs.size() < 1) throwBadInput("compare: give at least one run directory");
   const auto runs = runsFromDirectories(args.run_dirs);
-  const fs::path out = args.out_dir.empty() ? fs::path("runs") / "comparison" : fs::path(args.out_dir);
+  const fs::path out =
+      args.out_dir.empty() ? fs::path("runs") / "comparison" : fs::path(args.out_dir);
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throwIo("cannot create '" + out.string() + "': " + ec.message());

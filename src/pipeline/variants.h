@@ -14,8 +14,8 @@ namespace skinbot::pipeline {
 
 /// One variant, merged into its scenario and validated.
 struct Variant {
-  std::string name;    ///< names RUN_DIR/<name>/: letters, digits, '_' and '-'
-  std::string expect;  ///< "" (must run) or "infeasible" (must fail with an error)
+  std::string name;       ///< names RUN_DIR/<name>/: letters, digits, '_' and '-'
+  std::string expect;     ///< "" (must run) or "infeasible" (must fail with an error)
   bool simulate = false;  ///< the merged scenario has a [simulation] table
   Scenario scenario;
 };
@@ -40,8 +40,7 @@ std::vector<Variant> loadVariants(const std::filesystem::path& file);
 /// writes variants.json and the comparison (comparison.pdf, comparison.mp4). out_dir empty:
 /// runs/<scenario name>. Returns 0 when every variant met its expectation, else throws
 /// Error(kCheckFailed) naming the variants that did not.
-int runVariants(const std::filesystem::path& file, const std::string& out_dir,
-                VariantStage stage);
+int runVariants(const std::filesystem::path& file, const std::string& out_dir, VariantStage stage);
 
 /// `skinbot simulate` / `skinbot run` of one loaded scenario into `out` (pipeline/simulate.cpp,
 /// pipeline/run_scenario.cpp).

@@ -42,9 +42,10 @@ int pdfPages(const fs::path& pdf) {
 
 /// "W H FRAMES" of the first video stream.
 std::string probe(const fs::path& mp4) {
-  return sh("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-            "stream=width,height,nb_read_frames -of csv=p=0:s=x '" +
-            mp4.string() + "'");
+  return sh(
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=width,height,nb_read_frames -of csv=p=0:s=x '" +
+      mp4.string() + "'");
 }
 
 }  // namespace
@@ -62,10 +63,10 @@ TEST(Variants, TwoVariantsAndAFailedOneGiveTheComparisonThenCompareRereadsThem) 
                                    "scenario.robot = \"broken/robot.toml\"\n"));
   const Result r = run("run " + (d / "s.toml").string() + " --out " + (d / "out").string());
   ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* f : {"soft/frames.csv", "soft/targets.csv", "soft/snapshots.csv",
-                        "soft/video/simulation.mp4", "stiff/summary.json", "broken/error.txt",
-                        "variants.json", "comparison.pdf", "comparison.mp4",
-                        "comparison/soft_max.png", "comparison/stiff_min.png"})
+  for (const char* f :
+       {"soft/frames.csv", "soft/targets.csv", "soft/snapshots.csv", "soft/video/simulation.mp4",
+        "stiff/summary.json", "broken/error.txt", "variants.json", "comparison.pdf",
+        "comparison.mp4", "comparison/soft_max.png", "comparison/stiff_min.png"})
     EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
   const auto v = nlohmann::json::parse(skinbot::test::readText(d / "out/variants.json"));
   ASSERT_EQ(v["variants"].size(), 3u);
@@ -86,7 +87,8 @@ TEST(Variants, TwoVariantsAndAFailedOneGiveTheComparisonThenCompareRereadsThem) 
       const std::string root = line.substr(line.find(','));
       std::string pose;
       std::istringstream cells(root.substr(1));
-      for (int k = 0; k < 7 && std::getline(cells, pose, ','); ++k) first += n == 0 ? pose + "," : "";
+      for (int k = 0; k < 7 && std::getline(cells, pose, ','); ++k)
+        first += n == 0 ? pose + "," : "";
       std::string again;
       std::istringstream c2(root.substr(1));
       for (int k = 0; k < 7 && std::getline(c2, pose, ','); ++k) again += pose + ",";
@@ -127,8 +129,9 @@ TEST(Variants, TwoVariantsAndAFailedOneGiveTheComparisonThenCompareRereadsThem) 
 TEST(Variants, BadVariantKeyExits2NamingVariantAndKeyAndWritesNothing) {
   const fs::path d = skinbot::test::freshCliDir("variants_bad");
   writeTargets(d);
-  write(d / "s.toml", tinyScenario("[[variant]]\nname = \"ok\"\n"
-                                   "[[variant]]\nname = \"typo\"\nsimulation.youngs_modulus = 1e6\n"));
+  write(d / "s.toml",
+        tinyScenario("[[variant]]\nname = \"ok\"\n"
+                     "[[variant]]\nname = \"typo\"\nsimulation.youngs_modulus = 1e6\n"));
   const Result r = run("run " + (d / "s.toml").string() + " --out " + (d / "out").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("variant 'typo'"), std::string::npos) << r.output;
