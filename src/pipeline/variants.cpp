@@ -98,8 +98,9 @@ int runVariants(const fs::path& file, const std::string& out_dir, VariantStage s
   json list = json::array();
   for (const Variant& v : variants) {
     const fs::path dir = out / v.name;
+    // A fresh directory: files of an earlier run must not stand in for a variant that fails.
+    fs::remove_all(dir, ec);
     fs::create_directories(dir, ec);
-    fs::remove(dir / "error.txt", ec);
     ComparedRun r;
     r.name = v.name;
     r.dir = dir;

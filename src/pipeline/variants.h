@@ -35,7 +35,7 @@ bool scenarioHasVariants(const std::filesystem::path& file);
 /// a missing, bad or repeated name or a bad `expect`.
 std::vector<Variant> loadVariants(const std::filesystem::path& file);
 
-/// Validates every variant (nothing is written on bad input), runs each into
+/// Validates every variant (nothing is written on bad input), runs each into a fresh
 /// out_dir/<name>/ (a failed variant keeps its error in error.txt and the others still run),
 /// writes variants.json and the comparison (comparison.pdf, comparison.mp4). out_dir empty:
 /// runs/<scenario name>. Returns 0 when every variant met its expectation, else throws
