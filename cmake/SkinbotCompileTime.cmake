@@ -11,8 +11,16 @@
 #     plots) compiles at -O1: about 20% less compile time for these translation units
 #     (pipeline/design_report.cpp: 11.5 s -> 9.2 s). The numerical layers (mesh, physics,
 #     design, motion) and the per-pixel report code (render, imgdiff, video, image) keep -O3.
+#  3. Library targets get one precompiled header each (Eigen and the standard library, the
+#     headers most of their sources parse: about 3 s CPU per source at -O3 without it).
+#  4. Test executables are unity builds (SKINBOT_TEST_UNITY_BATCH sources per translation
+#     unit, 6 by default): a test file's gtest and Eigen instantiations are compiled once per
+#     batch. test_physics (20 files), CPU s: 251 one file each -> 149 in 4 unity units. A test
+#     file's helpers in `namespace {}` therefore share a translation unit with its neighbours':
+#     give them names of their own or put them in a fixture header (tests/pipeline/
+#     cli_short_names.h, tests/physics/multibody/test_models.h); a clash is a compile error.
 #
-# Both apply to optimised builds (Release, RelWithDebInfo) only; a Debug build keeps -O0.
+# 1 and 2 apply to optimised builds (Release, RelWithDebInfo) only; a Debug build keeps -O0.
 # SKINBOT_FAST_BUILD=OFF builds everything with the build type's flags.
 #
 # Call skinbot_apply_compile_time_measures() once, after every target is defined (end of the
@@ -24,6 +32,17 @@ option(SKINBOT_FAST_BUILD
 
 set(SKINBOT_LOW_OPT_DIRS cli pipeline scenes io report/pdf report/plot report/format_quantity
     CACHE STRING "Folders under src/ (or single files without .cpp) compiled at -O1 by SKINBOT_FAST_BUILD")
+
+set(SKINBOT_TEST_UNITY_BATCH 6 CACHE STRING
+    "Test sources compiled together per translation unit by SKINBOT_FAST_BUILD (0: one each)")
+
+# Headers most library sources include (Eigen through core/types.h; parsed once per library
+# into its precompiled header). No CGAL, OpenCV, OpenGL, Ipopt or libharu header: those stay in
+# the .cpp files that use them.
+set(SKINBOT_SRC_PCH_HEADERS
+    <Eigen/Core> <Eigen/Geometry> <Eigen/SparseCore> <algorithm> <array> <cmath> <cstdio>
+    <filesystem> <functional> <limits> <map> <memory> <numbers> <optional> <sstream> <string>
+    <string_view> <utility> <vector>)
 
 # Headers nearly every test includes (parsed once into the precompiled header).
 set(SKINBOT_TEST_PCH_HEADERS
@@ -72,6 +91,15 @@ function(skinbot_apply_compile_time_measures)
     endforeach()
   endforeach()
 
+  # 3. Library sources: one precompiled header per target (a -O1 source may use the -O3
+  #    header: GCC accepts it while __OPTIMIZE__ is defined in both).
+  foreach(t IN LISTS src_targets)
+    get_target_property(type ${t} TYPE)
+    if(type MATCHES "^(SHARED_LIBRARY|STATIC_LIBRARY|OBJECT_LIBRARY|EXECUTABLE)$")
+      target_precompile_headers(${t} PRIVATE ${SKINBOT_SRC_PCH_HEADERS})
+    endif()
+  endforeach()
+
   # 1. Test executables: -O1 and one shared precompiled header (built with the first one).
   if(NOT TARGET GTest::gtest OR NOT EXISTS ${PROJECT_SOURCE_DIR}/tests)
     return()
@@ -86,6 +114,10 @@ function(skinbot_apply_compile_time_measures)
       continue()
     endif()
     target_compile_options(${t} PRIVATE ${low_opt})
+    if(SKINBOT_TEST_UNITY_BATCH GREATER 0)
+      set_target_properties(${t} PROPERTIES UNITY_BUILD ON
+                            UNITY_BUILD_BATCH_SIZE ${SKINBOT_TEST_UNITY_BATCH})
+    endif()
     if(NOT pch_owner)
       set(pch_owner ${t})
       target_precompile_headers(${t} PRIVATE ${SKINBOT_TEST_PCH_HEADERS})

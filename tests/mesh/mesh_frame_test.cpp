@@ -15,7 +15,7 @@ namespace {
 /// The third-party cow mesh, kept in the repository (robots/cow/ORIGIN.md).
 std::string cowPath() { return SKINBOT_SOURCE_DIR "/robots/cow/cow.obj"; }
 
-TriMesh tetrahedron() {
+TriMesh frameTetrahedron() {
   TriMesh m;
   m.V.resize(4, 3);
   m.V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
@@ -48,7 +48,7 @@ TEST(MeshFrame, RotationIsProperForEveryAxisPair) {
 }
 
 TEST(MeshFrame, RejectsBadPlacements) {
-  const TriMesh t = tetrahedron();
+  const TriMesh t = frameTetrahedron();
   mesh::MeshPlacement p;
   p.up_axis = "w";
   EXPECT_THROW(mesh::toWorldFrame(t, p), Error);
@@ -76,7 +76,7 @@ TEST(MeshFrame, ScaleAndPlacement) {
   p.scale = 0.5;
   p.up_axis = "-x";
   p.forward_axis = "+z";
-  const TriMesh w = mesh::toWorldFrame(tetrahedron(), p);
+  const TriMesh w = mesh::toWorldFrame(frameTetrahedron(), p);
   EXPECT_NEAR(w.V.col(2).minCoeff(), 0, 1e-15);
   EXPECT_NEAR(w.V.col(0).maxCoeff() + w.V.col(0).minCoeff(), 0, 1e-15);
   EXPECT_NEAR(w.V.col(1).maxCoeff() + w.V.col(1).minCoeff(), 0, 1e-15);

@@ -299,11 +299,11 @@ TEST(MeshRepair, ComponentsTinyDroppedComparableRejected) {
 
 namespace {
 /// The third-party cow mesh, kept in the repository (robots/cow/ORIGIN.md).
-std::string cowPath() { return SKINBOT_SOURCE_DIR "/robots/cow/cow.obj"; }
+std::string repairCowPath() { return SKINBOT_SOURCE_DIR "/robots/cow/cow.obj"; }
 }  // namespace
 
 TEST(MeshRepair, CowComesOutWatertight) {
-  TriMesh cow = io::readMesh(cowPath());
+  TriMesh cow = io::readMesh(repairCowPath());
   const auto before = mesh::checkMesh(cow);
   EXPECT_EQ(before.euler_characteristic, 1);
   EXPECT_EQ(before.nonmanifold_vertices, 1);

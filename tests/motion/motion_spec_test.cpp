@@ -12,7 +12,7 @@ namespace {
 using ::testing::HasSubstr;
 
 /// Reads the [motion] table of `toml` (a scenario fragment).
-MotionSpec specOf(const std::string& toml) {
+MotionSpec motionSpecOf(const std::string& toml) {
   const io::ConfigDoc doc = io::parseToml(toml, "scenario.toml");
   return readMotionSpec(io::ConfigSection(doc).section("motion", true));
 }
@@ -20,7 +20,7 @@ MotionSpec specOf(const std::string& toml) {
 /// The error message readMotionSpec throws for `toml`, or "" if it accepts it.
 std::string errorOf(const std::string& toml) {
   try {
-    specOf(toml);
+    motionSpecOf(toml);
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kBadInput);
     return e.what();
@@ -29,7 +29,7 @@ std::string errorOf(const std::string& toml) {
 }
 
 TEST(MotionSpec, AbsentTableIsTheDefaultWalk) {
-  const MotionSpec s = specOf("");
+  const MotionSpec s = motionSpecOf("");
   EXPECT_EQ(s.gait, "walk");
   EXPECT_DOUBLE_EQ(s.duty_factor, 0.75);
   EXPECT_DOUBLE_EQ(s.timestep_s, 0.005);
@@ -48,26 +48,26 @@ TEST(MotionSpec, PresetsGiveTheirDutyFactorAndPhaseOffsets) {
   for (const Want& w :
        {Want{"walk", 0.75, {0.25, 0.75, 0.0, 0.5}}, Want{"trot", 0.5, {0.0, 0.5, 0.5, 0.0}},
         Want{"pace", 0.5, {0.0, 0.5, 0.0, 0.5}}, Want{"bound", 0.5, {0.0, 0.0, 0.5, 0.5}}}) {
-    const MotionSpec s = specOf(std::string("[motion]\ngait = \"") + w.gait + "\"\n");
+    const MotionSpec s = motionSpecOf(std::string("[motion]\ngait = \"") + w.gait + "\"\n");
     EXPECT_DOUBLE_EQ(s.duty_factor, w.duty) << w.gait;
     EXPECT_EQ(s.phase_offsets, w.phases) << w.gait;
     EXPECT_TRUE(s.periodic) << w.gait;
     EXPECT_TRUE(isLocomotionGait(s.gait));
   }
   for (const char* g : {"stand", "lift_single", "lift_double", "ankle_fold"}) {
-    const MotionSpec s = specOf(std::string("[motion]\ngait = \"") + g + "\"\n");
+    const MotionSpec s = motionSpecOf(std::string("[motion]\ngait = \"") + g + "\"\n");
     EXPECT_EQ(s.speed_m_s, 0.0) << g;
     EXPECT_FALSE(s.periodic) << g;
     EXPECT_EQ(planFrameCount(s), 401) << g;  // duration 2 s
   }
-  EXPECT_EQ(specOf("[motion]\ngait = \"lift_single\"\n").lifted_feet,
+  EXPECT_EQ(motionSpecOf("[motion]\ngait = \"lift_single\"\n").lifted_feet,
             std::vector<std::string>{"front_left"});
-  EXPECT_EQ(specOf("[motion]\ngait = \"lift_double\"\n").lifted_feet,
+  EXPECT_EQ(motionSpecOf("[motion]\ngait = \"lift_double\"\n").lifted_feet,
             (std::vector<std::string>{"front_left", "rear_right"}));
 }
 
 TEST(MotionSpec, KeysOverrideThePreset) {
-  const MotionSpec s = specOf(
+  const MotionSpec s = motionSpecOf(
       "[motion]\ngait = \"trot\"\nduty_factor = 0.6\nphase_offsets = [0.1, 0.6, 0.6, 0.1]\n"
       "cycle_s = 1.0\ncycles = 3\ntimestep_s = 0.01\nspeed_m_s = 0.2\nturn_rate_rad_s = -0.3\n"
       "com_height_m = 0.12\nsway_m = 0.01\nstep_height_m = 0.04\nswing_curve = \"bezier\"\n"
@@ -83,9 +83,9 @@ TEST(MotionSpec, KeysOverrideThePreset) {
 }
 
 TEST(MotionSpec, StrideAloneSetsTheSpeedAndAgreeingBothAreAccepted) {
-  const MotionSpec a = specOf("[motion]\ncycle_s = 2.0\nstride_m = 0.1\n");
+  const MotionSpec a = motionSpecOf("[motion]\ncycle_s = 2.0\nstride_m = 0.1\n");
   EXPECT_DOUBLE_EQ(a.speed_m_s, 0.05);
-  const MotionSpec b = specOf("[motion]\ncycle_s = 2.0\nstride_m = 0.1\nspeed_m_s = 0.05\n");
+  const MotionSpec b = motionSpecOf("[motion]\ncycle_s = 2.0\nstride_m = 0.1\nspeed_m_s = 0.05\n");
   EXPECT_DOUBLE_EQ(b.stride_m, 0.1);
 }
 

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/cli_short_names.h"
 #include "pipeline/cli_util.h"
 #include "report/format_quantity.h"
 #include "support/pdf_tools.h"
@@ -21,9 +22,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using Result = skinbot::test::CliResult;
-Result run(const std::string& args) { return skinbot::test::runSkinbot(args); }
-fs::path freshDir(const std::string& name) { return skinbot::test::freshCliDir("design_" + name); }
+fs::path designDir(const std::string& name) { return skinbot::test::freshCliDir("design_" + name); }
 
 struct Obj {
   std::vector<std::array<double, 3>> v;
@@ -85,7 +84,7 @@ fs::path robotWithMesh(const fs::path& dir, const std::string& mesh_text) {
 
 void expectDesignFails(const std::string& name, const std::string& mesh_text,
                        const std::vector<std::string>& words) {
-  const fs::path d = freshDir(name);
+  const fs::path d = designDir(name);
   const fs::path robot = robotWithMesh(d, mesh_text);
   const Result r = run("design " + robot.string() + " --out " + (d / "out").string());
   EXPECT_EQ(r.code, 2) << r.output;
@@ -136,7 +135,7 @@ TEST(DesignCli, NonManifoldMeshFailsNamingTheEdge) {
 }
 
 TEST(DesignCli, BeetleDesignKeepsClearanceGluesEveryLinkAndWritesClosedParts) {
-  const fs::path d = freshDir("beetle");
+  const fs::path d = designDir("beetle");
   const Result r = run("design beetle --skin-vertices 3000 --out " + (d / "out").string());
   ASSERT_EQ(r.code, 0) << r.output;
   const auto s = nlohmann::json::parse(skinbot::test::readText(d / "out" / "summary.json"));

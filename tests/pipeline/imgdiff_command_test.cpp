@@ -5,16 +5,13 @@
 #include <filesystem>
 #include <string>
 
+#include "pipeline/cli_short_names.h"
 #include "pipeline/cli_util.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-using Result = skinbot::test::CliResult;
-Result run(const std::string& args) { return skinbot::test::runSkinbot(args); }
-fs::path freshDir(const std::string& name) { return skinbot::test::freshCliDir(name); }
-void write(const fs::path& p, const std::string& s) { skinbot::test::writeText(p, s); }
 std::string smallScenario(const std::string& robot, const std::string& extra_output = "",
                           const std::string& design = "enabled = false\n") {
   return skinbot::test::smallRunScenario(robot, extra_output, design);

@@ -19,7 +19,7 @@ robot = "beetle"
 [motion]
 gait = "trot"
 speed_m_s = 0.05
-cycle_s = 0.3
+cycle_s = 0.2
 cycles = 1
 step_height_m = 0.02
 timestep_s = 0.01
@@ -51,7 +51,7 @@ TEST(PlanCommand, PlansChecksAndWritesEverything) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   std::ifstream in(out / "summary.json");
   const nlohmann::json s = nlohmann::json::parse(in);
-  EXPECT_EQ(s["frames"], 31);
+  EXPECT_EQ(s["frames"], 21);
   EXPECT_EQ(s["spacetime_status"], "Solve_Succeeded");
   EXPECT_GT(s["spacetime_iterations"].get<int>(), 0);
   EXPECT_LT(s["max_constraint_violation"].get<double>(), 1e-5);
@@ -69,11 +69,11 @@ TEST(PlanCommand, PlansChecksAndWritesEverything) {
     EXPECT_LE(tau.get<double>(), 1.96 + 1e-6) << joint;
   // The simulation ran every frame, and its torques never exceed the servo limit.
   EXPECT_TRUE(s["simulation"]["failure"].is_null()) << s["simulation"]["failure"];
-  EXPECT_EQ(s["simulation"]["frames"], 31);
+  EXPECT_EQ(s["simulation"]["frames"], 21);
   for (const auto& [joint, tau] : s["simulation"]["torque_max_nm"].items())
     EXPECT_LE(tau.get<double>(), 1.96 + 1e-6) << joint;
-  // The servo program plays the 0.4 s cycle at 50 Hz (periodic: no repeated end frame).
-  EXPECT_EQ(s["servo_program"]["frames"], 15);
+  // The servo program plays the 0.2 s cycle at 50 Hz (periodic: no repeated end frame).
+  EXPECT_EQ(s["servo_program"]["frames"], 10);
   // The alternation: round 0 (skin as static mass) and one round with the skin's loads, each
   // checked in the simulation; the loads are real (the 1 MPa skin resists the joints).
   EXPECT_EQ(s["skin_model"], "full");
@@ -83,7 +83,7 @@ TEST(PlanCommand, PlansChecksAndWritesEverything) {
   EXPECT_EQ(rounds[0]["max_skin_torque_nm"].get<double>(), 0.0);
   EXPECT_GT(rounds[1]["max_skin_torque_nm"].get<double>(), 0.05);
   EXPECT_GT(rounds[1]["max_joint_change_deg"].get<double>(), 0.0);
-  EXPECT_EQ(rounds[1]["simulation"]["frames"], 31);
+  EXPECT_EQ(rounds[1]["simulation"]["frames"], 21);
   EXPECT_EQ(rounds[1]["simulation"]["distance_m"], s["simulation"]["distance_m"]);
   EXPECT_FALSE(s["alternation"]["stop_reason"].get<std::string>().empty());
   // The frame-by-frame pass ran in round 0 (its loads feed round 1) and is timed.
@@ -131,7 +131,7 @@ TEST(PlanCommand, UnknownSkinModelExitsTwoNamingTheKey) {
 
 // Infeasibility is an answer: the beetle trotting with an impossibly weak front-left knee
 // motor ([[motor_override]], 0.01 N·m) gets feasible: false naming that motor, exit 1, and
-// still writes its summary and report.
+// still writes its summary and report (a 0.2 s cycle, 21 frames: the knee saturates at once).
 TEST(PlanCommand, AnImpossiblyWeakMotorIsNamedAsTheBindingConstraint) {
   const fs::path d = skinbot::test::freshCliDir("plan_weak_motor");
   const fs::path src = fs::path(SKINBOT_SOURCE_DIR) / "robots" / "beetle";
@@ -152,7 +152,7 @@ robot = "robot.toml"
 [motion]
 gait = "trot"
 speed_m_s = 0.05
-cycle_s = 0.3
+cycle_s = 0.2
 cycles = 1
 step_height_m = 0.02
 timestep_s = 0.01

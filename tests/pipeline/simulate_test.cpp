@@ -7,18 +7,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "pipeline/cli_short_names.h"
 #include "pipeline/cli_util.h"
 
 namespace fs = std::filesystem;
-
-namespace {
-
-using Result = skinbot::test::CliResult;
-Result run(const std::string& args) { return skinbot::test::runSkinbot(args); }
-fs::path freshDir(const std::string& name) { return skinbot::test::freshCliDir(name); }
-void write(const fs::path& p, const std::string& s) { skinbot::test::writeText(p, s); }
-
-}  // namespace
 
 TEST(Cli, SimulateWritesFramesVideoAndSummary) {
   const fs::path d = freshDir("simulate");

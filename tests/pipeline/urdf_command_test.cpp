@@ -7,17 +7,10 @@
 #include <sstream>
 #include <string>
 
+#include "pipeline/cli_short_names.h"
 #include "pipeline/cli_util.h"
 
 namespace fs = std::filesystem;
-
-namespace {
-
-using Result = skinbot::test::CliResult;
-Result run(const std::string& args) { return skinbot::test::runSkinbot(args); }
-fs::path freshDir(const std::string& name) { return skinbot::test::freshCliDir(name); }
-
-}  // namespace
 
 TEST(Cli, UrdfCommandWritesTheSkeleton) {
   const fs::path d = freshDir("urdf");

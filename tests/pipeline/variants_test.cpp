@@ -9,15 +9,13 @@
 #include <sstream>
 #include <string>
 
+#include "pipeline/cli_short_names.h"
 #include "pipeline/cli_util.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-using Result = skinbot::test::CliResult;
-Result run(const std::string& args) { return skinbot::test::runSkinbot(args); }
-void write(const fs::path& p, const std::string& s) { skinbot::test::writeText(p, s); }
 std::string sh(const std::string& c) { return skinbot::test::shellOutput(c); }
 
 /// A tiny scenario: the beetle's front-left ankle servo driven to 0.5 rad in 0.02 s, the torso

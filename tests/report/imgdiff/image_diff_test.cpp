@@ -66,7 +66,7 @@ Image discOnFlat(int cx16, int cy16) {
   return fromMat(m);
 }
 
-size_t countColour(const Image& img, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+size_t diffCountColour(const Image& img, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
   size_t n = 0;
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x) {
@@ -134,7 +134,7 @@ TEST(ImageDiff, IdenticalImagesTakeTheExactPath) {
   EXPECT_TRUE(std::isinf(r.psnr_db));
   EXPECT_EQ(r.summary(), "identical");
   ASSERT_EQ(r.diff_image.width, a.width);
-  EXPECT_EQ(countColour(r.diff_image, 255, 0, 0), 0u);
+  EXPECT_EQ(diffCountColour(r.diff_image, 255, 0, 0), 0u);
   // The diff image is a faded copy: every pixel grey and light.
   for (size_t i = 0; i < r.diff_image.rgb.size(); i += 3) {
     ASSERT_EQ(r.diff_image.rgb[i], r.diff_image.rgb[i + 1]);
@@ -180,7 +180,7 @@ TEST(ImageDiff, SmallDarkMarkIsOutsideDefaultTolerance) {
   EXPECT_EQ(r.differing_pixels, 144u);
   EXPECT_EQ(r.antialiased_pixels, 0u);
   EXPECT_NEAR(r.differing_fraction, 144.0 / (160 * 120), 1e-12);
-  EXPECT_EQ(countColour(r.diff_image, 255, 0, 0), 144u);
+  EXPECT_EQ(diffCountColour(r.diff_image, 255, 0, 0), 144u);
   for (int y = 20; y < 32; ++y)
     for (int x = 20; x < 32; ++x) ASSERT_EQ(r.diff_image.at(x, y)[1], 0) << x << "," << y;
   EXPECT_EQ(r.summary().rfind("DIFFERENT", 0), 0u) << r.summary();
@@ -207,8 +207,8 @@ TEST(ImageDiff, OnePixelShiftOfAntialiasedEdgeIsClassifiedAsAntialiasing) {
   const DiffResult r = compareImages(a, b);
   EXPECT_EQ(r.differing_pixels + r.antialiased_pixels, raw.differing_pixels);
   EXPECT_EQ(r.differing_pixels, 0u) << r.summary();
-  EXPECT_EQ(countColour(r.diff_image, 255, 255, 0), r.antialiased_pixels);
-  EXPECT_EQ(countColour(r.diff_image, 255, 0, 0), 0u);
+  EXPECT_EQ(diffCountColour(r.diff_image, 255, 255, 0), r.antialiased_pixels);
+  EXPECT_EQ(diffCountColour(r.diff_image, 255, 0, 0), 0u);
   std::printf("[ metrics  ] 1-px shift: %s; without AA detection: %zu px\n", r.summary().c_str(),
               raw.differing_pixels);
   // The default passes. SSIM knows nothing about anti-aliasing and drops well below 0.99

@@ -26,7 +26,7 @@ std::vector<MarkupLine> linesOf(const std::string& text) {
 
 Markup parse(const std::string& text) { return parseMarkup(linesOf(text), "m.mustache"); }
 
-std::string errorOf(const std::string& text) {
+std::string markupErrorOf(const std::string& text) {
   try {
     parse(text);
   } catch (const Error& e) {
@@ -100,25 +100,25 @@ TEST(PdfMarkup, InlineSpans) {
 }
 
 TEST(PdfMarkup, ErrorsNameTheTemplateLineAndProblem) {
-  std::string e = errorOf("ok\n#### deep");
+  std::string e = markupErrorOf("ok\n#### deep");
   EXPECT_NE(e.find("m.mustache' line 102"), std::string::npos) << e;
   EXPECT_NE(e.find("###"), std::string::npos) << e;
-  e = errorOf("![cap](a.png){width=1.5}");
+  e = markupErrorOf("![cap](a.png){width=1.5}");
   EXPECT_NE(e.find("(0, 1]"), std::string::npos) << e;
-  e = errorOf("![cap] (a.png)");
+  e = markupErrorOf("![cap] (a.png)");
   EXPECT_NE(e.find("![caption](path)"), std::string::npos) << e;
-  e = errorOf("| a | b |\n| 1 | 2 | 3 |");
+  e = markupErrorOf("| a | b |\n| 1 | 2 | 3 |");
   EXPECT_NE(e.find("line 102"), std::string::npos) << e;
   EXPECT_NE(e.find("3 cells"), std::string::npos) << e;
-  e = errorOf("::: cover\ntitle: x\n");
+  e = markupErrorOf("::: cover\ntitle: x\n");
   EXPECT_NE(e.find("not closed"), std::string::npos) << e;
-  e = errorOf("::: cover\ncolour: red\n:::");
+  e = markupErrorOf("::: cover\ncolour: red\n:::");
   EXPECT_NE(e.find("unknown cover key 'colour'"), std::string::npos) << e;
-  e = errorOf("::: sidebar\n:::");
+  e = markupErrorOf("::: sidebar\n:::");
   EXPECT_NE(e.find("sidebar"), std::string::npos) << e;
-  e = errorOf("Table: lonely\n\ntext");
+  e = markupErrorOf("Table: lonely\n\ntext");
   EXPECT_NE(e.find("followed by a table"), std::string::npos) << e;
-  e = errorOf("[[plot:]]");
+  e = markupErrorOf("[[plot:]]");
   EXPECT_NE(e.find("plot name is empty"), std::string::npos) << e;
 }
 

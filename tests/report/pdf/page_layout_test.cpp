@@ -9,7 +9,7 @@ using namespace skinbot::report;
 namespace {
 
 /// 0.55 em per byte (0.62 bold): a stand-in for the PDF fonts.
-class ByteMeasure final : public TextMeasure {
+class LayoutByteMeasure final : public TextMeasure {
  public:
   [[nodiscard]] double width(std::string_view t, PdfFont f, double size) const override {
     return (f == PdfFont::kBold ? 0.62 : 0.55) * size * static_cast<double>(t.size());
@@ -52,7 +52,7 @@ Markup longDocument() {
 }  // namespace
 
 TEST(PdfPageLayout, TextStaysInsideTheMarginsAndHeadingsStayWithTheirText) {
-  const ByteMeasure m;
+  const LayoutByteMeasure m;
   PageStyle st;
   const std::vector<LaidOutPage> pages = layoutPages(longDocument(), {}, {}, m, st);
   ASSERT_GE(pages.size(), 3u);
@@ -96,7 +96,7 @@ TEST(PdfPageLayout, TextStaysInsideTheMarginsAndHeadingsStayWithTheirText) {
 }
 
 TEST(PdfPageLayout, CoverHasNoRunningHeaderButCountsAsAPage) {
-  const ByteMeasure m;
+  const LayoutByteMeasure m;
   const Markup doc =
       parseMarkup({{"::: cover", 1}, {"title: Cover title", 2}, {":::", 3}, {"text", 4}}, "c");
   const std::vector<LaidOutPage> pages = layoutPages(doc, {}, {}, m, PageStyle{});
@@ -114,7 +114,7 @@ TEST(PdfPageLayout, CoverHasNoRunningHeaderButCountsAsAPage) {
 
 TEST(PdfPageLayout, AHeadingNeverEndsAPage) {
   // A paragraph of k lines pushes the heading to every height near the page bottom.
-  const ByteMeasure m;
+  const LayoutByteMeasure m;
   for (int k = 30; k <= 62; ++k) {
     std::string para;
     for (int w = 0; w < 8 * k; ++w) para += "xxxxxxxxx ";  // 8 words per line at 10 pt
@@ -141,7 +141,7 @@ TEST(PdfPageLayout, AHeadingNeverEndsAPage) {
 TEST(PdfPageLayout, ATablePageBreakNeverLeavesALoneRow) {
   // Tables of every length from 2 to 70 rows after paragraphs of every length: wherever a
   // table breaks, at least two of its rows are on each side of the break.
-  const ByteMeasure m;
+  const LayoutByteMeasure m;
   PageStyle st;
   int breaks = 0;
   for (int intro = 0; intro < 12; ++intro)

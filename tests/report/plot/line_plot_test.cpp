@@ -30,7 +30,7 @@ LinePlot torquePlot() {
 }
 
 template <class F>
-std::string errorOf(F&& f) {
+std::string plotErrorOf(F&& f) {
   try {
     f();
   } catch (const Error& e) {
@@ -57,7 +57,7 @@ class FixedMeasure final : public Canvas {
 TEST(PlotLinePlot, NaNInSeriesNamesTheSeries) {
   LinePlot p = torquePlot();
   p.series[0].y[17] = NAN;
-  const std::string m = errorOf([&] { validateLinePlot(p); });
+  const std::string m = plotErrorOf([&] { validateLinePlot(p); });
   EXPECT_NE(m.find("front left knee"), std::string::npos) << m;
   EXPECT_NE(m.find("point 17"), std::string::npos) << m;
   EXPECT_THROW(renderLinePlotPng(p, 400, 300), Error);
@@ -66,22 +66,22 @@ TEST(PlotLinePlot, NaNInSeriesNamesTheSeries) {
 TEST(PlotLinePlot, LengthMismatchAndBadRangesAreErrors) {
   LinePlot p = torquePlot();
   p.series[0].x.pop_back();
-  const std::string m = errorOf([&] { validateLinePlot(p); });
+  const std::string m = plotErrorOf([&] { validateLinePlot(p); });
   EXPECT_NE(m.find("front left knee"), std::string::npos) << m;
   EXPECT_NE(m.find("201"), std::string::npos) << m;
 
   LinePlot q = torquePlot();
   q.y_min = 1.0;
-  EXPECT_NE(errorOf([&] { validateLinePlot(q); }).find("both min and max"), std::string::npos);
+  EXPECT_NE(plotErrorOf([&] { validateLinePlot(q); }).find("both min and max"), std::string::npos);
   q.y_max = 0.5;
-  EXPECT_NE(errorOf([&] { validateLinePlot(q); }).find("min < max"), std::string::npos);
+  EXPECT_NE(plotErrorOf([&] { validateLinePlot(q); }).find("min < max"), std::string::npos);
 
   LinePlot e;
   e.title = "empty";
-  EXPECT_NE(errorOf([&] { validateLinePlot(e); }).find("'empty' has no series"), std::string::npos);
+  EXPECT_NE(plotErrorOf([&] { validateLinePlot(e); }).find("'empty' has no series"), std::string::npos);
   LinePlot h = torquePlot();
   h.hlines[0].y = INFINITY;
-  EXPECT_NE(errorOf([&] { validateLinePlot(h); }).find("+1.96 N·m limit"), std::string::npos);
+  EXPECT_NE(plotErrorOf([&] { validateLinePlot(h); }).find("+1.96 N·m limit"), std::string::npos);
 }
 
 TEST(PlotLinePlot, LayoutMapsTheTickRangeOntoTheFrameAndIncludesLimitLines) {
