@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "physics/multibody/validate_model.h"
 
 namespace skinbot::io {
@@ -60,29 +61,6 @@ void checkUnique(std::map<std::string, int>& seen, const std::string& name, int 
                   model.links[link].name + "' both become '" + name +
                   "' after sanitising (URDF names must be unique)");
   }
-}
-
-std::string xmlEscape(const std::string& t) {
-  std::string out;
-  for (const char c : t) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 void checkGeometry(const Model& model, const UrdfGeometry& g) {

@@ -5,6 +5,7 @@
 #include <system_error>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "io/atomic_file.h"
 #include "report/imgdiff/imgdiff_command.h"
 #include "report/imgdiff/imgdiff_dirs.h"
@@ -13,12 +14,6 @@ namespace skinbot::report {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
 
 const char* statusWord(DirEntryStatus s) {
   switch (s) {
@@ -58,9 +53,11 @@ std::string numbers(const DirEntry& e) {
     return "size " + std::to_string(r.width) + "&times;" + std::to_string(r.height) + " vs " +
            std::to_string(r.actual_width) + "&times;" + std::to_string(r.actual_height);
   if (r.identical) return "identical";
-  return std::to_string(r.differing_pixels) + " px (" + fmt("%.4g", 100 * r.differing_fraction) +
-         " %), " + std::to_string(r.blobs.size()) + " blobs, SSIM " + fmt("%.5f", r.ssim) +
-         ", PSNR " + (std::isinf(r.psnr_db) ? std::string("inf") : fmt("%.1f", r.psnr_db) + " dB");
+  return std::to_string(r.differing_pixels) + " px (" +
+         formatDouble("%.4g", 100 * r.differing_fraction) + " %), " +
+         std::to_string(r.blobs.size()) + " blobs, SSIM " + formatDouble("%.5f", r.ssim) +
+         ", PSNR " +
+         (std::isinf(r.psnr_db) ? std::string("inf") : formatDouble("%.1f", r.psnr_db) + " dB");
 }
 
 std::string figure(const std::string& src, const std::string& caption) {

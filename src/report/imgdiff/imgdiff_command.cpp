@@ -5,18 +5,13 @@
 #include <system_error>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "io/atomic_file.h"
 
 namespace skinbot::report {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
 
 std::string sizeText(int w, int h) { return std::to_string(w) + " &times; " + std::to_string(h); }
 
@@ -47,8 +42,8 @@ std::string indexHtml(const DiffResult& r, const std::string& expected_label,
   row("actual", htmlEscape(actual_label) + " (" + sizeText(r.actual_width, r.actual_height) + ")");
   if (!r.size_mismatch) {
     row("differing pixels", std::to_string(r.differing_pixels) + " (" +
-                                fmt("%.4g", 100.0 * r.differing_fraction) + " %; limit " +
-                                fmt("%.4g", 100.0 * r.options.max_diff_fraction) + " %)");
+                                formatDouble("%.4g", 100.0 * r.differing_fraction) + " %; limit " +
+                                formatDouble("%.4g", 100.0 * r.options.max_diff_fraction) + " %)");
     if (r.options.blob_erosion > 0) {
       const std::string k = std::to_string(r.options.blob_erosion);
       std::string blobs = r.blobs.empty() ? std::string("none") : std::string();
@@ -60,12 +55,13 @@ std::string indexHtml(const DiffResult& r, const std::string& expected_label,
     }
     row("anti-aliased pixels (ignored)",
         r.options.detect_antialiasing ? std::to_string(r.antialiased_pixels) : "detection off");
-    row("SSIM (luma)",
-        fmt("%.5f", r.ssim) + (r.options.min_ssim <= -1.0
-                                   ? std::string(" (criterion off)")
-                                   : " (minimum " + fmt("%.5g", r.options.min_ssim) + ")"));
-    row("PSNR", std::isinf(r.psnr_db) ? std::string("infinite") : fmt("%.2f", r.psnr_db) + " dB");
-    row("colour threshold", fmt("%.3g", r.options.threshold) + " (YIQ)");
+    row("SSIM (luma)", formatDouble("%.5f", r.ssim) +
+                           (r.options.min_ssim <= -1.0
+                                ? std::string(" (criterion off)")
+                                : " (minimum " + formatDouble("%.5g", r.options.min_ssim) + ")"));
+    row("PSNR",
+        std::isinf(r.psnr_db) ? std::string("infinite") : formatDouble("%.2f", r.psnr_db) + " dB");
+    row("colour threshold", formatDouble("%.3g", r.options.threshold) + " (YIQ)");
   }
   h += "</table>\n<div class=\"row\">\n";
   auto figure = [&h](const std::string& file, const std::string& caption) {
@@ -85,32 +81,7 @@ std::string indexHtml(const DiffResult& r, const std::string& expected_label,
 
 }  // namespace
 
-std::string htmlEscape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
+std::string htmlEscape(const std::string& s) { return xmlEscape(s); }
 
 void writeDiffArtefacts(const fs::path& out_dir, const Image& expected, const Image& actual,
                         const DiffResult& result, const std::string& expected_label,
