@@ -13,7 +13,7 @@
 
 namespace fs = std::filesystem;
 using skinbot::install_test::freshDir;
-using skinbot::install_test::readText;
+using skinbot::test::readText;
 using skinbot::install_test::run;
 
 namespace {

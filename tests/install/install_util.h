@@ -1,6 +1,6 @@
 #pragma once
-// Helpers of the install and package tests: run a shell command, a fresh temporary directory,
-// read a file.
+// Helpers of the install and package tests: run a shell command, a fresh temporary directory
+// (reading a file: skinbot::test::readText, pipeline/cli_util.h).
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -10,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include "pipeline/cli_util.h"  // readText
 
 namespace skinbot::install_test {
 
@@ -35,14 +37,6 @@ inline std::filesystem::path freshDir(const std::string& name) {
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
-}
-
-/// The whole text of a file ("" if it cannot be read).
-inline std::string readText(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 }  // namespace skinbot::install_test

@@ -93,17 +93,7 @@ void writeDirDiffPage(const fs::path& out_dir, const DirDiff& diff, const fs::pa
 
   const bool ok = diff.exitCode() == 0;
   std::string h;
-  h += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
-  h += std::string("<title>imgdiff: ") + (ok ? "all pass" : "differences") + "</title>\n<style>\n";
-  h += "body{font-family:sans-serif;margin:1.5em;color:#222}\n";
-  h += ".ok{color:#197a2b}.bad{color:#b3141b}\n";
-  h += "table{border-collapse:collapse;margin:1em 0}\n";
-  h += "td,th{border:1px solid #ccc;padding:.25em .6em;text-align:left;vertical-align:top}\n";
-  h += ".row{display:flex;gap:1em;flex-wrap:wrap;align-items:flex-start}\n";
-  h += "figure{margin:0}figcaption{font-size:.9em;margin-bottom:.3em}\n";
-  h += "img{max-width:31vw;border:1px solid #888;image-rendering:pixelated}\n";
-  h += "section{border-top:2px solid #ddd;margin-top:1.5em;padding-top:.5em}\n";
-  h += "</style>\n</head>\n<body>\n";
+  h += htmlPageStart(std::string("imgdiff: ") + (ok ? "all pass" : "differences"));
   h += std::string("<h1 class=\"") +
        (ok ? "ok\">imgdiff: all images pass" : "bad\">imgdiff: differences") + "</h1>\n";
   h += "<p>expected: <code>" + htmlEscape(expected_dir.string()) + "</code><br>actual: <code>" +

@@ -22,16 +22,7 @@ std::string indexHtml(const DiffResult& r, const std::string& expected_label,
                                                    : "DIFFERENT";
   const std::string verdict_class = r.within_tolerance ? "ok" : "bad";
   std::string h;
-  h += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
-  h += "<title>imgdiff: " + verdict + "</title>\n<style>\n";
-  h += "body{font-family:sans-serif;margin:1.5em;color:#222}\n";
-  h += ".ok{color:#197a2b}.bad{color:#b3141b}\n";
-  h += "table.m{border-collapse:collapse;margin:1em 0}\n";
-  h += "table.m td,table.m th{border:1px solid #ccc;padding:.25em .6em;text-align:left}\n";
-  h += ".row{display:flex;gap:1em;flex-wrap:wrap;align-items:flex-start}\n";
-  h += "figure{margin:0}figcaption{font-size:.9em;margin-bottom:.3em;word-break:break-all}\n";
-  h += "img{max-width:32vw;border:1px solid #888;image-rendering:pixelated}\n";
-  h += "</style>\n</head>\n<body>\n";
+  h += htmlPageStart("imgdiff: " + verdict);
   h += "<h1 class=\"" + verdict_class + "\">imgdiff: " + verdict + "</h1>\n";
   h += "<p>" + htmlEscape(r.summary()) + "</p>\n";
   h += "<table class=\"m\">\n";
@@ -82,6 +73,21 @@ std::string indexHtml(const DiffResult& r, const std::string& expected_label,
 }  // namespace
 
 std::string htmlEscape(const std::string& s) { return xmlEscape(s); }
+
+std::string htmlPageStart(const std::string& title) {
+  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
+         htmlEscape(title) +
+         "</title>\n<style>\n"
+         "body{font-family:sans-serif;margin:1.5em;color:#222}\n"
+         ".ok{color:#197a2b}.bad{color:#b3141b}\n"
+         "table{border-collapse:collapse;margin:1em 0}\n"
+         "td,th{border:1px solid #ccc;padding:.25em .6em;text-align:left;vertical-align:top}\n"
+         ".row{display:flex;gap:1em;flex-wrap:wrap;align-items:flex-start}\n"
+         "figure{margin:0}figcaption{font-size:.9em;margin-bottom:.3em;word-break:break-all}\n"
+         "img{max-width:31vw;border:1px solid #888;image-rendering:pixelated}\n"
+         "section{border-top:2px solid #ddd;margin-top:1.5em;padding-top:.5em}\n"
+         "</style>\n</head>\n<body>\n";
+}
 
 void writeDiffArtefacts(const fs::path& out_dir, const Image& expected, const Image& actual,
                         const DiffResult& result, const std::string& expected_label,

@@ -20,6 +20,10 @@ enum class ArtefactPolicy {
 /// `s` with & < > " ' replaced by HTML character references (for text and attribute values).
 std::string htmlEscape(const std::string& s);
 
+/// The start of an imgdiff HTML page (doctype, title, the shared stylesheet, <body>), for the
+/// single-image report and the directory triage page.
+std::string htmlPageStart(const std::string& title);
+
 /// Writes the diff report into `out_dir` (created if needed), each file atomically:
 ///   expected.png, actual.png  the inputs as 8-bit RGB PNG,
 ///   diff.png                  result.diff_image (skipped when empty, i.e. size mismatch),
