@@ -14,8 +14,11 @@ all: build
 deps:
 	@bash scripts/install_deps.sh
 
+# A new build directory uses Ninja (it schedules the whole build graph at once: a library's
+# sources compile while the layers below it still link, where make waits target by target);
+# an existing one keeps the generator it was made with.
 configure: deps
-	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+	@cmake -S . -B $(BUILD_DIR) $(if $(wildcard $(BUILD_DIR)/CMakeCache.txt),,-G Ninja) -DCMAKE_BUILD_TYPE=Release
 
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)

@@ -33,6 +33,9 @@ option(SKINBOT_FAST_BUILD
 set(SKINBOT_LOW_OPT_DIRS cli pipeline scenes io report/pdf report/plot report/format_quantity
     CACHE STRING "Folders under src/ (or single files without .cpp) compiled at -O1 by SKINBOT_FAST_BUILD")
 
+set(SKINBOT_SRC_UNITY_BATCH 0 CACHE STRING
+    "Library sources compiled together per translation unit by SKINBOT_FAST_BUILD (0: one each)")
+
 set(SKINBOT_TEST_UNITY_BATCH 6 CACHE STRING
     "Test sources compiled together per translation unit by SKINBOT_FAST_BUILD (0: one each)")
 
@@ -82,13 +85,27 @@ function(skinbot_apply_compile_time_measures)
     endif()
     get_target_property(t_dir ${t} SOURCE_DIR)
     get_target_property(sources ${t} SOURCES)
+    set(low)
+    set(all_low TRUE)
     foreach(s IN LISTS sources)
       get_filename_component(abs ${s} ABSOLUTE BASE_DIR ${t_dir})
       file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR}/src ${abs})
       if(rel MATCHES "^(${dir_regex})")
-        set_property(SOURCE ${abs} TARGET_DIRECTORY ${t} APPEND PROPERTY COMPILE_OPTIONS ${low_opt})
+        list(APPEND low ${abs})
+      elseif(rel MATCHES "\\.cpp$")
+        set(all_low FALSE)
       endif()
     endforeach()
+    # A target whose sources are all run-time-insensitive (a whole layer: cli, pipeline, io,
+    # scenes) gets -O1 as a target option, so that its sources can still share unity
+    # translation units (5.); CMake compiles a source with its own options alone.
+    if(low AND all_low)
+      target_compile_options(${t} PRIVATE ${low_opt})
+    else()
+      foreach(abs IN LISTS low)
+        set_property(SOURCE ${abs} TARGET_DIRECTORY ${t} APPEND PROPERTY COMPILE_OPTIONS ${low_opt})
+      endforeach()
+    endif()
   endforeach()
 
   # 3. Library sources: one precompiled header per target (a -O1 source may use the -O3
@@ -99,6 +116,37 @@ function(skinbot_apply_compile_time_measures)
       target_precompile_headers(${t} PRIVATE ${SKINBOT_SRC_PCH_HEADERS})
     endif()
   endforeach()
+
+  # 5. Library targets as unity builds: SKINBOT_SRC_UNITY_BATCH sources per translation unit,
+  #    except that the sources including CGAL headers are one unit of their own per target
+  #    (they parse the same CGAL headers and instantiate the same Surface_mesh, AABB tree and
+  #    polygon-mesh-processing templates) and the others are batched (UNITY_GROUP per batch).
+  if(SKINBOT_SRC_UNITY_BATCH GREATER 0)
+    foreach(t IN LISTS src_targets)
+      get_target_property(type ${t} TYPE)
+      if(NOT type MATCHES "^(SHARED_LIBRARY|STATIC_LIBRARY|OBJECT_LIBRARY|EXECUTABLE)$")
+        continue()
+      endif()
+      get_target_property(t_dir ${t} SOURCE_DIR)
+      get_target_property(sources ${t} SOURCES)
+      set(n 0)
+      foreach(s IN LISTS sources)
+        if(NOT s MATCHES "\\.cpp$")
+          continue()
+        endif()
+        get_filename_component(abs ${s} ABSOLUTE BASE_DIR ${t_dir})
+        file(STRINGS ${abs} cgal_includes REGEX "^#include <CGAL/" LIMIT_COUNT 1)
+        if(cgal_includes)
+          set(group cgal)
+        else()
+          math(EXPR group "${n} / ${SKINBOT_SRC_UNITY_BATCH}")
+          math(EXPR n "${n} + 1")
+        endif()
+        set_property(SOURCE ${abs} TARGET_DIRECTORY ${t} PROPERTY UNITY_GROUP ${group})
+      endforeach()
+      set_target_properties(${t} PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+    endforeach()
+  endif()
 
   # 1. Test executables: -O1 and one shared precompiled header (built with the first one).
   if(NOT TARGET GTest::gtest OR NOT EXISTS ${PROJECT_SOURCE_DIR}/tests)

@@ -5,7 +5,12 @@
 # one folder's executables need besides skinbot_lib.
 # Files named *_heavy_test.cpp go into a second executable per folder, labelled "heavy":
 # they run at a reduced default size in CI and at full size with SKINBOT_FULL=1.
-include(GoogleTest)
+# The start order of `ctest -j` on a fresh build directory: ctest starts the tests it knows to be
+# long first, and a fresh clone knows none (scripts/update_test_costs.sh explains and refreshes).
+set(_skinbot_cost_data ${PROJECT_BINARY_DIR}/Testing/Temporary/CTestCostData.txt)
+if(NOT EXISTS ${_skinbot_cost_data} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ctest_costs.txt)
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/ctest_costs.txt ${_skinbot_cost_data} COPYONLY)
+endif()
 
 set(SKINBOT_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(SKINBOT_GOLDEN_DIR ${CMAKE_CURRENT_SOURCE_DIR}/golden)
@@ -62,18 +67,27 @@ foreach(dir ${TEST_DIRS})
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/deps.cmake)
       include(${CMAKE_CURRENT_SOURCE_DIR}/${dir}/deps.cmake)
     endif()
-    # Labels "<folder>;light|heavy" (ctest -L heavy, -LE heavy). They are set from a second
-    # ctest include file over the discovered list: a list value given to gtest_discover_tests'
-    # PROPERTIES is split into separate arguments (only the folder label arrived, and the words
-    # after it were taken as property names). OpenBLAS threads come from the caller's
-    # environment (make test sets OPENBLAS_NUM_THREADS).
-    gtest_discover_tests(${exe} DISCOVERY_TIMEOUT 60 TEST_LIST ${exe}_TESTS)
-    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/${exe}_labels.cmake
-      "if(${exe}_TESTS)\n"
-      "  set_tests_properties(\${${exe}_TESTS} PROPERTIES LABELS \"${dir};${kind}\")\n"
+    # One ctest entry per test suite (tests/discover_suites.cmake says why), labelled
+    # "<folder>;light|heavy" (ctest -L heavy, -LE heavy), listed after every build of the
+    # executable. OpenBLAS threads come from the caller's environment (make test sets
+    # OPENBLAS_NUM_THREADS).
+    set(suites_file ${CMAKE_CURRENT_BINARY_DIR}/${exe}_suites.cmake)
+    string(REGEX REPLACE "^test_" "" entry_prefix ${exe})
+    add_custom_command(TARGET ${exe} POST_BUILD
+      COMMAND ${CMAKE_COMMAND} -D EXE=$<TARGET_FILE:${exe}> -D NAME=${entry_prefix}
+              -D OUT=${suites_file} -D WORKDIR=${CMAKE_CURRENT_BINARY_DIR}
+              -D LABELS=${dir},${kind}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/discover_suites.cmake
+      BYPRODUCTS ${suites_file}
+      VERBATIM)
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/${exe}_include.cmake
+      "if(EXISTS \"${suites_file}\")\n"
+      "  include(\"${suites_file}\")\n"
+      "else()\n"
+      "  add_test(${exe}_NOT_BUILT ${exe}_NOT_BUILT)\n"
       "endif()\n")
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
-                 ${CMAKE_CURRENT_BINARY_DIR}/${exe}_labels.cmake)
+                 ${CMAKE_CURRENT_BINARY_DIR}/${exe}_include.cmake)
   endforeach()
 endforeach()
 

@@ -131,7 +131,7 @@ TEST(PlanCommand, UnknownSkinModelExitsTwoNamingTheKey) {
 
 // Infeasibility is an answer: the beetle trotting with an impossibly weak front-left knee
 // motor ([[motor_override]], 0.01 N·m) gets feasible: false naming that motor, exit 1, and
-// still writes its summary and report (a 0.2 s cycle, 21 frames: the knee saturates at once).
+// still writes its summary and report (a 0.1 s cycle, 11 frames: the knee saturates at once).
 TEST(PlanCommand, AnImpossiblyWeakMotorIsNamedAsTheBindingConstraint) {
   const fs::path d = skinbot::test::freshCliDir("plan_weak_motor");
   const fs::path src = fs::path(SKINBOT_SOURCE_DIR) / "robots" / "beetle";
@@ -152,7 +152,7 @@ robot = "robot.toml"
 [motion]
 gait = "trot"
 speed_m_s = 0.05
-cycle_s = 0.2
+cycle_s = 0.1
 cycles = 1
 step_height_m = 0.02
 timestep_s = 0.01
