@@ -20,6 +20,13 @@
 #     give them names of their own or put them in a fixture header (tests/pipeline/
 #     cli_short_names.h, tests/physics/multibody/test_models.h); a clash is a compile error.
 #
+#  5. Library targets are unity builds too (SKINBOT_SRC_UNITY_BATCH sources per translation
+#     unit, 8 by default; the sources that include CGAL one unit per library). CPU s, one
+#     source per unit (with 3.) -> unity: skinbot_physics 151 -> 125, the CGAL sources of
+#     skinbot_mesh (mesh_repair, mesh_boolean, remesh, mesh_distance) 242 -> 164; all library
+#     sources 706 s (1190 s one each, before 3.). As for the tests, helpers in `namespace {}`
+#     need names of their own (shared constants live in core/, e.g. core/units.h).
+#
 # 1 and 2 apply to optimised builds (Release, RelWithDebInfo) only; a Debug build keeps -O0.
 # SKINBOT_FAST_BUILD=OFF builds everything with the build type's flags.
 #
@@ -33,7 +40,7 @@ option(SKINBOT_FAST_BUILD
 set(SKINBOT_LOW_OPT_DIRS cli pipeline scenes io report/pdf report/plot report/format_quantity
     CACHE STRING "Folders under src/ (or single files without .cpp) compiled at -O1 by SKINBOT_FAST_BUILD")
 
-set(SKINBOT_SRC_UNITY_BATCH 0 CACHE STRING
+set(SKINBOT_SRC_UNITY_BATCH 8 CACHE STRING
     "Library sources compiled together per translation unit by SKINBOT_FAST_BUILD (0: one each)")
 
 set(SKINBOT_TEST_UNITY_BATCH 6 CACHE STRING
@@ -148,11 +155,35 @@ function(skinbot_apply_compile_time_measures)
     endforeach()
   endif()
 
-  # 1. Test executables: -O1 and one shared precompiled header (built with the first one).
-  if(NOT TARGET GTest::gtest OR NOT EXISTS ${PROJECT_SOURCE_DIR}/tests)
+  if(NOT EXISTS ${PROJECT_SOURCE_DIR}/tests)
     return()
   endif()
   _skinbot_targets_below(${PROJECT_SOURCE_DIR}/tests test_targets)
+
+  # 6. Benchmark executables (one source each, -O3: they measure speed): one shared precompiled
+  #    header (Google Benchmark, Eigen, the standard library), built with the first one.
+  set(bench_targets ${test_targets})
+  list(FILTER bench_targets INCLUDE REGEX "^bench_")
+  list(SORT bench_targets)
+  set(bench_pch_owner)
+  foreach(t IN LISTS bench_targets)
+    get_target_property(type ${t} TYPE)
+    if(NOT type STREQUAL "EXECUTABLE")
+      continue()
+    endif()
+    if(NOT bench_pch_owner)
+      set(bench_pch_owner ${t})
+      target_precompile_headers(${t} PRIVATE <benchmark/benchmark.h> <Eigen/Dense>
+                                ${SKINBOT_SRC_PCH_HEADERS})
+    else()
+      target_precompile_headers(${t} REUSE_FROM ${bench_pch_owner})
+    endif()
+  endforeach()
+
+  # 1. Test executables: -O1 and one shared precompiled header (built with the first one).
+  if(NOT TARGET GTest::gtest)
+    return()
+  endif()
   list(FILTER test_targets INCLUDE REGEX "^test_")
   list(SORT test_targets)
   set(pch_owner)

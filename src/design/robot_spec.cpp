@@ -9,6 +9,7 @@
 
 #include "core/data_dir.h"
 #include "core/error.h"
+#include "core/units.h"
 #include "design/folding_regions.h"
 #include "design/skeletal_line.h"
 #include "design/template_embedding.h"
@@ -24,7 +25,6 @@ using io::ConfigSection;
 
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 /// Mirror for right legs: positions and polar vectors (x, -y, z); axial vectors (-x, y, -z).
 Vec3 mirrorPoint(const Vec3& p) { return Vec3(p.x(), -p.y(), p.z()); }
@@ -66,7 +66,7 @@ Vec3 limitsDeg(const ConfigSection& lim, const std::string& key) {
   const auto v = lim.numbers(key, -180, 180);
   if (v.size() != 2 || v[0] >= v[1])
     lim.fail(key, "expected [lower_deg, upper_deg] with lower < upper");
-  return Vec3(v[0] * kDeg, v[1] * kDeg, 0);
+  return Vec3(v[0] * kDegToRad, v[1] * kDegToRad, 0);
 }
 
 /// Per-leg-link numbers of a [skeleton] key, one per template leg link.

@@ -19,8 +19,8 @@
 namespace skinbot::mesh {
 namespace {
 
-using Kernel = CGAL::Exact_predicates_exact_constructions_kernel;
-using ExactMesh = CGAL::Surface_mesh<Kernel::Point_3>;
+using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
+using ExactMesh = CGAL::Surface_mesh<ExactKernel::Point_3>;
 namespace PMP = CGAL::Polygon_mesh_processing;
 
 /// Checks the preconditions of corefinement on a double mesh and converts it.
@@ -36,7 +36,7 @@ ExactMesh toExact(const TriMesh& m, const std::string& name, const BooleanOption
   ExactMesh sm;
   std::vector<ExactMesh::Vertex_index> vid(static_cast<size_t>(m.numVertices()));
   for (int i = 0; i < m.numVertices(); ++i)
-    vid[static_cast<size_t>(i)] = sm.add_vertex(Kernel::Point_3(m.V(i, 0), m.V(i, 1), m.V(i, 2)));
+    vid[static_cast<size_t>(i)] = sm.add_vertex(ExactKernel::Point_3(m.V(i, 0), m.V(i, 1), m.V(i, 2)));
   for (int f = 0; f < m.numFaces(); ++f) {
     const auto h =
         sm.add_face(vid[static_cast<size_t>(m.F(f, 0))], vid[static_cast<size_t>(m.F(f, 1))],
@@ -161,7 +161,7 @@ bool selfIntersects(const TriMesh& mesh) {
   std::vector<ExactMesh::Vertex_index> vid(static_cast<size_t>(mesh.numVertices()));
   for (int i = 0; i < mesh.numVertices(); ++i)
     vid[static_cast<size_t>(i)] =
-        sm.add_vertex(Kernel::Point_3(mesh.V(i, 0), mesh.V(i, 1), mesh.V(i, 2)));
+        sm.add_vertex(ExactKernel::Point_3(mesh.V(i, 0), mesh.V(i, 1), mesh.V(i, 2)));
   for (int f = 0; f < mesh.numFaces(); ++f)
     if (sm.add_face(vid[static_cast<size_t>(mesh.F(f, 0))], vid[static_cast<size_t>(mesh.F(f, 1))],
                     vid[static_cast<size_t>(mesh.F(f, 2))]) == ExactMesh::null_face())

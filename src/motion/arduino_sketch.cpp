@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "core/error.h"
+#include "core/units.h"
 #include "io/atomic_file.h"
 
 namespace skinbot::motion {
@@ -14,7 +15,6 @@ namespace {
 constexpr int kMaxServos = 48;            // Servo library on the Mega: 12 per 16-bit timer x 4
 constexpr int kMinPin = 2, kMaxPin = 69;  // 0/1 serial; 54..69 are A0..A15
 constexpr long kChunkBytes = 32000;       // avr-gcc objects stay below 32767 bytes
-constexpr double kDeg = 180.0 / std::numbers::pi;
 // Servo::attach(pin, min, max) keeps min and max as int8_t counts of 4 µs steps:
 // (544 - min) / 4 and (2400 - max) / 4, truncated; writeMicroseconds clamps to the result.
 constexpr long kServoLibMinUs = 544 - 4 * 127, kServoLibMaxUs = 2400 + 4 * 128;
@@ -110,7 +110,7 @@ std::string header(const ServoProgram& p, const ArduinoOptions& o) {
   for (const ServoChannel& c : p.servos) {
     char line[160];
     std::snprintf(line, sizeof line, "//  %3d  %-28s %+d         [%.1f, %.1f]%s\n", c.pin,
-                  c.joint.c_str(), c.direction, c.lower_rad * kDeg, c.upper_rad * kDeg,
+                  c.joint.c_str(), c.direction, c.lower_rad * kRadToDeg, c.upper_rad * kRadToDeg,
                   o.loop && c.loop_step_limited ? "  (loop jump exceeds the speed limit)" : "");
     s += line;
   }

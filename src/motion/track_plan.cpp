@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "core/units.h"
 #include "physics/contact/support_polygon.h"
 #include "physics/coupling/coupled_step.h"
 
@@ -15,7 +16,6 @@ namespace cp = physics::coupling;
 
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 void checkInputs(const cp::CoupledModel& model, const VecX& q0, const VecXi& vertex_link,
                  const GaitPlan& plan, const std::vector<VecX>& targets,
@@ -202,8 +202,8 @@ TrackingResult trackPlan(const cp::CoupledModel& model, const VecX& q0, const Ve
   res.distance_m = d.dot(heading);
   const double duration = res.frames.back().t_s;
   res.speed_m_s = duration > 0 ? res.distance_m / duration : 0.0;
-  res.root_roll_range_deg = kDeg * (rp_hi.x() - rp_lo.x());
-  res.root_pitch_range_deg = kDeg * (rp_hi.y() - rp_lo.y());
+  res.root_roll_range_deg = kRadToDeg * (rp_hi.x() - rp_lo.x());
+  res.root_pitch_range_deg = kRadToDeg * (rp_hi.y() - rp_lo.y());
   if (!step_s.empty()) {
     std::nth_element(step_s.begin(), step_s.begin() + static_cast<long>(step_s.size() / 2), step_s.end());
     res.step_time_median_s = step_s[step_s.size() / 2];

@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "core/units.h"
 #include "design/robot_spec.h"
 #include "io/atomic_file.h"
 #include "pipeline/commands.h"
@@ -33,7 +34,6 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 /// A CSV with a header row; non-numeric cells read as NaN (text cells kept in `text`).
 struct Csv {
@@ -324,11 +324,11 @@ void writeComparison(const std::vector<ComparedRun>& runs_in, const fs::path& ou
       const int ti = r.frames->index("time_s"), ai = r.frames->index(joint + "_rad"),
                 qi = r.frames->index(joint + "_torque_nm");
       if (ti >= 0 && ai >= 0 && r.frames->rows() > 0) {
-        report::Series a = series(*r.frames, ti, ai, kDeg, r.run.name);
+        report::Series a = series(*r.frames, ti, ai, kRadToDeg, r.run.name);
         a.colour = colour;
         angle.series.push_back(a);
-        row["reached_max_deg"] = columnMax(*r.frames, ai) * kDeg;
-        row["reached_min_deg"] = columnMin(*r.frames, ai) * kDeg;
+        row["reached_max_deg"] = columnMax(*r.frames, ai) * kRadToDeg;
+        row["reached_min_deg"] = columnMin(*r.frames, ai) * kRadToDeg;
       }
       if (ti >= 0 && qi >= 0 && r.frames->rows() > 0) {
         report::Series q = series(*r.frames, ti, qi, 1.0, r.run.name);
@@ -340,10 +340,10 @@ void writeComparison(const std::vector<ComparedRun>& runs_in, const fs::path& ou
     if (r.targets && r.targets->rows() > 0) {
       const int ti = r.targets->index("time_s"), gi = r.targets->index(joint + "_target_rad");
       if (ti >= 0 && gi >= 0) {
-        row["target_max_deg"] = columnMax(*r.targets, gi) * kDeg;
-        row["target_min_deg"] = columnMin(*r.targets, gi) * kDeg;
+        row["target_max_deg"] = columnMax(*r.targets, gi) * kRadToDeg;
+        row["target_min_deg"] = columnMin(*r.targets, gi) * kRadToDeg;
         if (!target_drawn) {
-          report::Series g = series(*r.targets, ti, gi, kDeg, "target");
+          report::Series g = series(*r.targets, ti, gi, kRadToDeg, "target");
           g.colour = report::Rgb{0, 0, 0};
           g.dashed = true;
           angle.series.push_back(g);
@@ -386,7 +386,7 @@ void writeComparison(const std::vector<ComparedRun>& runs_in, const fs::path& ou
           report::writePng(out / rel, r.video[f]);
           char cap[200];
           std::snprintf(cap, sizeof cap, "%s at t = %.2f s (reached %.1f°)", r.run.name.c_str(),
-                        r.snaps->cols[ti][k], r.frames->cols[fa][step] * kDeg);
+                        r.snaps->cols[ti][k], r.frames->cols[fa][step] * kRadToDeg);
           list->push_back({{"path", rel}, {"caption", cap}});
         }
       }

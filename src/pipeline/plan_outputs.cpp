@@ -7,6 +7,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/units.h"
 #include "pipeline/step_recorder.h"
 
 namespace skinbot::pipeline {
@@ -14,7 +15,6 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 std::vector<std::string> jointNames(const design::RobotSpec& robot) {
   std::vector<std::string> n;
@@ -30,7 +30,7 @@ double jointLimit(const design::RobotSpec& robot, int j) {
 
 Vec2 rollPitchDeg(const VecX& q) {
   const Mat3 R = Eigen::Quaterniond(q[3], q[4], q[5], q[6]).normalized().toRotationMatrix();
-  return kDeg * Vec2(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)));
+  return kRadToDeg * Vec2(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)));
 }
 
 /// Range (max - min) of roll and pitch over configurations (deg).
@@ -333,12 +333,12 @@ std::map<std::string, report::LinePlot> planPlots(const motion::SpacetimeResult&
     const int k = 7 + static_cast<int>(j);
     auto angle = [&](const auto& qs) {
       std::vector<double> y;
-      for (const auto& q : qs) y.push_back(kDeg * q[k]);
+      for (const auto& q : qs) y.push_back(kRadToDeg * q[k]);
       return y;
     };
     std::vector<double> ys, ybs;
-    for (const auto& f : sim.frames) ys.push_back(kDeg * f.q[k]);
-    for (const auto& f : bsim.frames) ybs.push_back(kDeg * f.q[k]);
+    for (const auto& f : sim.frames) ys.push_back(kRadToDeg * f.q[k]);
+    for (const auto& f : bsim.frames) ybs.push_back(kRadToDeg * f.q[k]);
     report::LinePlot p;
     p.title = "Joint angle: " + names[j];
     p.x_label = "time (s)";

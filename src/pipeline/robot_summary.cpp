@@ -6,6 +6,8 @@
 #include <ctime>
 #include <numbers>
 
+#include "core/units.h"
+
 namespace skinbot::pipeline {
 using nlohmann::json;
 
@@ -81,12 +83,11 @@ json robotSummary(const design::RobotSpec& r, const mesh::MeshReport& body) {
 
 json jointTable(const design::RobotSpec& r) {
   json rows = json::array();
-  constexpr double kDeg = 180.0 / std::numbers::pi;
   for (const auto& l : r.links) {
     if (l.parent < 0) continue;
     char lo[32], hi[32];
-    std::snprintf(lo, sizeof lo, "%.0f", l.lower_rad * kDeg);
-    std::snprintf(hi, sizeof hi, "%.0f", l.upper_rad * kDeg);
+    std::snprintf(lo, sizeof lo, "%.0f", l.lower_rad * kRadToDeg);
+    std::snprintf(hi, sizeof hi, "%.0f", l.upper_rad * kRadToDeg);
     rows.push_back({{"name", l.joint_name},
                     {"link", l.name},
                     {"parent", r.links[static_cast<size_t>(l.parent)].name},

@@ -10,18 +10,11 @@
 
 namespace fs = std::filesystem;
 
-namespace {
-
-std::string smallScenario(const std::string& robot, const std::string& extra_output = "",
-                          const std::string& design = "enabled = false\n") {
-  return skinbot::test::smallRunScenario(robot, extra_output, design);
-}
-
-}  // namespace
-
 TEST(Cli, ImgdiffExitCodes) {
   const fs::path d = freshDir("imgdiff");
-  write(d / "s.toml", smallScenario("beetle", "video = false\nreport = false\n"));
+  // At 3000 skin vertices (the robot's 14,152 cost 13 s CPU for renders that show the same).
+  write(d / "s.toml", skinbot::test::smallRunScenario("beetle", "video = false\nreport = false\n",
+                                                      "enabled = false\nskin_vertices = 3000\n"));
   ASSERT_EQ(run("run " + (d / "s.toml").string() + " --out " + (d / "a").string()).code, 0);
   const std::string png = (d / "a/renders/front.png").string();
   EXPECT_EQ(run("imgdiff " + png + " " + png).code, 0);

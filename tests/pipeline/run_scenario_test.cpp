@@ -17,16 +17,13 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string shell(const std::string& cmd) { return skinbot::test::shellOutput(cmd); }
-std::string runSmallScenario(const std::string& robot, const std::string& extra_output = "",
-                          const std::string& design = "enabled = false\n") {
-  return skinbot::test::smallRunScenario(robot, extra_output, design);
-}
+using skinbot::test::smallRunScenario;
 
 }  // namespace
 
 TEST(Cli, RunWritesACompleteRunDirectory) {
   const fs::path d = freshDir("run");
-  write(d / "s.toml", runSmallScenario("beetle", "", "skin_vertices = 3000\n"));
+  write(d / "s.toml", smallRunScenario("beetle", "", "skin_vertices = 3000\n"));
   const fs::path out = d / "out";
   const Result r = run("run " + (d / "s.toml").string() + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
@@ -96,7 +93,7 @@ TEST(Cli, SameInputGivesIdenticalRenders) {
   const fs::path d = freshDir("determinism");
   // At 3000 skin vertices (as RunWritesACompleteRunDirectory): the renders' determinism does
   // not depend on the resolution, and two designs at the robot's 14,152 cost 13 s CPU each.
-  write(d / "s.toml", runSmallScenario("beetle", "video = false\nreport = false\n",
+  write(d / "s.toml", smallRunScenario("beetle", "video = false\nreport = false\n",
                                     "enabled = false\nskin_vertices = 3000\n"));
   ASSERT_EQ(run("run " + (d / "s.toml").string() + " --out " + (d / "a").string()).code, 0);
   ASSERT_EQ(run("run " + (d / "s.toml").string() + " --out " + (d / "b").string()).code, 0);
@@ -109,7 +106,7 @@ TEST(Cli, SameInputGivesIdenticalRenders) {
 
 TEST(Cli, WrongTypedKeyExitsTwoNamesTheKeyAndWritesNothing) {
   const fs::path d = freshDir("badkey");
-  std::string s = runSmallScenario("beetle");
+  std::string s = smallRunScenario("beetle");
   s.replace(s.find("speed_m_s = 0.05"), 16, "speed_m_s = \"fast\"");
   write(d / "s.toml", s);
   const Result r = run("run " + (d / "s.toml").string() + " --out " + (d / "out").string());
@@ -121,7 +118,7 @@ TEST(Cli, WrongTypedKeyExitsTwoNamesTheKeyAndWritesNothing) {
 
 TEST(Cli, UnknownKeyAndMissingMeshExitTwoAndWriteNothing) {
   const fs::path d = freshDir("missing");
-  write(d / "typo.toml", runSmallScenario("beetle", "widht_px = 3\n"));
+  write(d / "typo.toml", smallRunScenario("beetle", "widht_px = 3\n"));
   Result r = run("run " + (d / "typo.toml").string() + " --out " + (d / "out").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("output.widht_px"), std::string::npos) << r.output;
@@ -136,7 +133,7 @@ TEST(Cli, UnknownKeyAndMissingMeshExitTwoAndWriteNothing) {
   robot.replace(robot.find("mesh = \"body.obj\""), 17, "mesh = \"no_such_body.obj\"");
   robot.replace(robot.find("shape = \"shape.toml\"\n"), 21, "");
   write(robot_dir / "robot.toml", robot);
-  write(d / "s.toml", runSmallScenario((robot_dir / "robot.toml").string()));
+  write(d / "s.toml", smallRunScenario((robot_dir / "robot.toml").string()));
   r = run("run " + (d / "s.toml").string() + " --out " + (d / "out").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("no_such_body.obj"), std::string::npos) << r.output;
