@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # Installs skinbot's build and test dependencies from Debian 12's packages.
+#   scripts/install_deps.sh          what `make`, `make test`, `make demo` need
+#   scripts/install_deps.sh --fuzz   and clang + libFuzzer for `make fuzz` (tests/fuzz)
 # Idempotent: packages already present are skipped. When not root (and no sudo),
 # prints the exact apt-get line to run and exits 1.
 set -euo pipefail
@@ -21,6 +23,12 @@ PACKAGES=(
   ffmpeg poppler-utils qpdf
   gcc-avr avr-libc binutils-avr arduino-core-avr
 )
+for arg in "$@"; do
+  case "$arg" in
+    --fuzz) PACKAGES+=(clang libfuzzer-14-dev) ;;
+    *) echo "install_deps: unknown option '$arg' (expected --fuzz)" >&2; exit 2 ;;
+  esac
+done
 
 # One dpkg-query for the whole list (one call per package took 3.5 s when all are present).
 declare -A installed=()

@@ -8,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include "core/error.h"
+#include "io/input_limits.h"
 
 namespace skinbot::io {
 namespace fs = std::filesystem;
@@ -81,6 +82,9 @@ ConfigDoc parseToml(const std::string& text, const fs::path& name) {
 
 ConfigDoc loadToml(const fs::path& file) {
   if (!fs::exists(file)) throwBadInput("config file '" + file.string() + "' does not exist");
+  std::error_code ec;
+  const auto size = fs::file_size(file, ec);
+  if (!ec) checkLimit(kMaxConfigBytes, size, "config file '" + file.string() + "'");
   std::ifstream in(file);
   if (!in) throwIo("cannot read config file '" + file.string() + "'");
   std::stringstream ss;

@@ -6,6 +6,7 @@
 #include <bit>
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <map>
 #include <sstream>
@@ -14,6 +15,7 @@
 
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "io/input_limits.h"
 
 namespace skinbot::io {
 namespace fs = std::filesystem;
@@ -28,18 +30,23 @@ std::string lower(std::string s) {
 struct Builder {
   std::vector<std::array<double, 3>> v;
   std::vector<std::array<int, 3>> f;
-  TriMesh finish(const fs::path& path, double scale) const {
-    if (v.empty()) throwBadInput("mesh '" + path.string() + "' has no vertices");
-    if (f.empty()) throwBadInput("mesh '" + path.string() + "' has no faces");
-    TriMesh m;
-    m.V.resize(static_cast<Eigen::Index>(v.size()), 3);
+  void checkFinite(const fs::path& path) const {
     for (size_t i = 0; i < v.size(); ++i)
-      for (int k = 0; k < 3; ++k) {
+      for (int k = 0; k < 3; ++k)
         if (!std::isfinite(v[i][k]))
           throwBadInput("mesh '" + path.string() + "': vertex " + std::to_string(i) +
                         " has a non-finite coordinate");
-        m.V(static_cast<Eigen::Index>(i), k) = v[i][k] * scale;
-      }
+  }
+  TriMesh finish(const fs::path& path, double scale) const {
+    if (v.empty()) throwBadInput("mesh '" + path.string() + "' has no vertices");
+    if (f.empty()) throwBadInput("mesh '" + path.string() + "' has no faces");
+    checkLimit(kMaxMeshElements, v.size(), "mesh '" + path.string() + "' vertices");
+    checkLimit(kMaxMeshElements, f.size(), "mesh '" + path.string() + "' faces");
+    checkFinite(path);
+    TriMesh m;
+    m.V.resize(static_cast<Eigen::Index>(v.size()), 3);
+    for (size_t i = 0; i < v.size(); ++i)
+      for (int k = 0; k < 3; ++k) m.V(static_cast<Eigen::Index>(i), k) = v[i][k] * scale;
     m.F.resize(static_cast<Eigen::Index>(f.size()), 3);
     for (size_t i = 0; i < f.size(); ++i)
       for (int k = 0; k < 3; ++k) {
@@ -142,15 +149,34 @@ TriMesh readOff(const fs::path& path, const std::string& text, double scale) {
     auto [t, line] = next();
     return parseDouble(t, path, line);
   };
-  const int nv = static_cast<int>(num()), nf = static_cast<int>(num());
+  // A count or index: an integer in [0, max], read as an integer (not through a double).
+  auto count = [&](const char* what, size_t max) -> size_t {
+    auto [t, line] = next();
+    size_t n = 0;
+    const auto r = std::from_chars(t.data(), t.data() + t.size(), n);
+    if (r.ec != std::errc() || r.ptr != t.data() + t.size() || n > max)
+      throwBadInput("mesh '" + path.string() + "' line " + std::to_string(line) + ": " + what +
+                    " must be an integer in [0, " + std::to_string(max) + "], got '" +
+                    std::string(t) + "'");
+    return n;
+  };
+  const size_t left = tokens.size() - i;
+  const size_t nv = count("vertex count", left / 3), nf = count("face count", left / 4);
+  checkLimit(kMaxMeshElements, nv, "mesh '" + path.string() + "' declares vertices");
+  checkLimit(kMaxMeshElements, nf, "mesh '" + path.string() + "' declares faces");
   (void)num();
+  if (3 * nv + 4 * nf > tokens.size() - i)
+    throwBadInput("mesh '" + path.string() + "': the header declares " + std::to_string(nv) +
+                  " vertices and " + std::to_string(nf) + " faces but the file has only " +
+                  std::to_string(tokens.size() - i) + " numbers after it");
   Builder b;
-  for (int k = 0; k < nv; ++k) b.v.push_back({num(), num(), num()});
-  for (int k = 0; k < nf; ++k) {
-    const int n = static_cast<int>(num());
-    std::vector<int> poly(n);
-    for (int& p : poly) p = static_cast<int>(num());
-    b.addPolygon(poly, path, static_cast<size_t>(k));
+  b.v.reserve(nv);
+  for (size_t k = 0; k < nv; ++k) b.v.push_back({num(), num(), num()});
+  std::vector<int> poly;
+  for (size_t k = 0; k < nf; ++k) {
+    poly.resize(count("face vertex count", tokens.size() - i));
+    for (int& p : poly) p = static_cast<int>(count("vertex index", INT32_MAX));
+    b.addPolygon(poly, path, k);
   }
   return b.finish(path, scale);
 }
@@ -187,6 +213,9 @@ TriMesh readStl(const fs::path& path, const std::string& text, double scale) {
     if (84 + 50ull * n != text.size())
       throwBadInput("mesh '" + path.string() + "': binary STL says " + std::to_string(n) +
                     " triangles but the file size does not match");
+    checkLimit(kMaxMeshElements, n, "mesh '" + path.string() + "' declares triangles");
+    b.v.reserve(3ull * n);
+    b.f.reserve(n);
     for (uint32_t t = 0; t < n; ++t) {
       const char* p = text.data() + 84 + 50ull * t + 12;
       std::array<int, 3> f{};
@@ -216,6 +245,7 @@ TriMesh readStl(const fs::path& path, const std::string& text, double scale) {
       }
     });
   }
+  b.checkFinite(path);  // NaN keys would break the weld's ordering
   weld(b);
   return b.finish(path, scale);
 }
@@ -224,7 +254,8 @@ TriMesh readPly(const fs::path& path, const std::string& text, double scale) {
   const size_t end = text.find("end_header");
   if (text.rfind("ply", 0) != 0 || end == std::string::npos)
     throwBadInput("mesh '" + path.string() + "': not a PLY file (missing 'ply' or 'end_header')");
-  const size_t body = text.find('\n', end) + 1;
+  const size_t eol = text.find('\n', end);
+  const size_t body = eol == std::string::npos ? text.size() : eol + 1;
   std::istringstream hs(text.substr(0, end));
   std::string format;
   struct Prop {
@@ -246,7 +277,14 @@ TriMesh readPly(const fs::path& path, const std::string& text, double scale) {
       ls >> format;
     else if (kw == "element") {
       Element e;
-      ls >> e.name >> e.count;
+      std::string count;
+      ls >> e.name >> count;
+      const auto r = std::from_chars(count.data(), count.data() + count.size(), e.count);
+      if (e.name.empty() || r.ec != std::errc() || r.ptr != count.data() + count.size())
+        throwBadInput("mesh '" + path.string() + "': PLY element '" + e.name +
+                      "' needs a count (a non-negative integer), got '" + count + "'");
+      checkLimit(kMaxMeshElements, e.count,
+                 "mesh '" + path.string() + "' declares PLY elements '" + e.name + "'");
       elems.push_back(e);
     } else if (kw == "property") {
       if (elems.empty())
@@ -319,17 +357,51 @@ TriMesh readPly(const fs::path& path, const std::string& text, double scale) {
     std::memcpy(&x, buf, 8);
     return x;
   };
+  // Each element takes at least one byte per property (and one if it has none) (binary: its size;
+  // ASCII: a digit or separator), so a header declaring more elements than the data can hold is
+  // refused before any is read (e.g. 10^8 faces in a 1 kB file).
+  {
+    const size_t data_bytes = text.size() - body;
+    unsigned long long need = 0;
+    for (const Element& e : elems) {
+      size_t per = 0;
+      for (const Prop& p : e.props)
+        per += ascii ? 1 : typeSize(p.list ? p.list_count_type : p.type);
+      need += static_cast<unsigned long long>(std::max<size_t>(per, 1)) * e.count;
+    }
+    if (need > data_bytes)
+      throwBadInput("mesh '" + path.string() +
+                    "': the PLY header declares elements needing at "
+                    "least " +
+                    std::to_string(need) + " bytes but the data has " + std::to_string(data_bytes));
+  }
+  // A list count or vertex index read as a double: an integer in [0, max].
+  auto asIndex = [&](double x, double max, const char* what, const Element& e, size_t k) {
+    if (!(x >= 0 && x <= max) || x != std::floor(x))
+      throwBadInput("mesh '" + path.string() + "': PLY " + e.name + " " + std::to_string(k) + ": " +
+                    what + " " + std::to_string(x) + " is not an integer in [0, " +
+                    std::to_string(static_cast<long long>(max)) + "]");
+    return static_cast<int>(x);
+  };
   Builder b;
   for (const Element& e : elems) {
     for (size_t k = 0; k < e.count; ++k) {
       std::array<double, 3> xyz{0, 0, 0};
       for (const Prop& p : e.props) {
         if (p.list) {
-          const int n = static_cast<int>(readValue(p.list_count_type));
-          std::vector<int> poly(static_cast<size_t>(std::max(n, 0)));
-          for (int& c : poly) c = static_cast<int>(readValue(p.type));
-          if (e.name == "face" && (p.name == "vertex_indices" || p.name == "vertex_index"))
+          const size_t left = ascii ? text.size() - body : text.size() - pos;
+          const int n =
+              asIndex(readValue(p.list_count_type),
+                      static_cast<double>(std::min<size_t>(left, INT32_MAX)), "list length", e, k);
+          const bool indices =
+              e.name == "face" && (p.name == "vertex_indices" || p.name == "vertex_index");
+          std::vector<int> poly(indices ? static_cast<size_t>(n) : 0);
+          if (indices) {
+            for (int& c : poly) c = asIndex(readValue(p.type), INT32_MAX, "vertex index", e, k);
             b.addPolygon(poly, path, k);
+          } else {
+            for (int c = 0; c < n; ++c) (void)readValue(p.type);
+          }
         } else {
           const double x = readValue(p.type);
           if (e.name == "vertex") {
@@ -355,8 +427,15 @@ TriMesh readMesh(const fs::path& path, double scale) {
     throwBadInput("mesh '" + path.string() + "': scale must be a positive number, got " +
                   std::to_string(scale));
   if (!fs::exists(path)) throwBadInput("mesh file '" + path.string() + "' does not exist");
-  const std::string ext = lower(path.extension().string());
-  const std::string text = readFile(path);
+  return parseMesh(readFileWithin(path, kMaxInputBytes), path.extension().string(), path, scale);
+}
+
+TriMesh parseMesh(const std::string& text, const std::string& extension, const fs::path& path,
+                  double scale) {
+  if (!(scale > 0) || !std::isfinite(scale))
+    throwBadInput("mesh '" + path.string() + "': scale must be a positive number, got " +
+                  std::to_string(scale));
+  const std::string ext = lower(extension);
   if (ext == ".obj") return readObj(path, text, scale);
   if (ext == ".off") return readOff(path, text, scale);
   if (ext == ".stl") return readStl(path, text, scale);

@@ -16,6 +16,11 @@ namespace skinbot::io {
 /// Error(kIo) when the file cannot be read. scale > 0.
 TriMesh readMesh(const std::filesystem::path& path, double scale = 1.0);
 
+/// Parses the bytes of a mesh file; `ext` (".obj" .stl .ply .off, any case) picks the format
+/// and `name` is the file named in messages. Same checks and errors as readMesh.
+TriMesh parseMesh(const std::string& bytes, const std::string& ext,
+                  const std::filesystem::path& name, double scale = 1.0);
+
 /// Writes OBJ or STL by extension, atomically.
 void writeMesh(const std::filesystem::path& path, const TriMesh& mesh);
 

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "io/input_limits.h"
 
 namespace skinbot::pipeline {
 
@@ -52,6 +53,9 @@ std::vector<int> jointColumns(const std::vector<std::string>& cols,
 
 JointTargets readJointTargets(const std::filesystem::path& path, const design::RobotSpec& robot) {
   const std::string file = path.string();
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec) io::checkLimit(io::kMaxInputBytes, size, "targets file '" + file + "'");
   std::ifstream in(path);
   if (!in) throwBadInput("targets file '" + file + "' cannot be read");
   std::string line;

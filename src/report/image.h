@@ -29,8 +29,10 @@ struct Image {
 /// Throws Error(kIo) naming the path on failure.
 void writePng(const std::filesystem::path& path, const Image& image);
 
-/// Reads PNG/JPEG/any format OpenCV reads into 8-bit RGB (alpha dropped, grey expanded).
-/// Throws Error(kIo) naming the path when it is missing or not an image.
+/// Reads a PNG or JPEG into 8-bit RGB (alpha dropped, grey expanded). The header's size is
+/// checked before decoding (io/input_limits.h: SKINBOT_MAX_IMAGE_PIXELS, 8192² by default).
+/// Throws Error(kIo) naming the path when it is missing or cannot be decoded, Error(kBadInput)
+/// when it is neither PNG nor JPEG or declares too many pixels.
 Image readImage(const std::filesystem::path& path);
 
 }  // namespace skinbot::report
