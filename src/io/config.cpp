@@ -63,11 +63,62 @@ std::string fmt(double x) {
   return ss.str();
 }
 
+/// Guard in front of toml++ 3.3 (Debian 12): its is_non_ascii_horizontal_whitespace reaches
+/// TOML_UNREACHABLE (undefined behaviour) for most non-ASCII characters where whitespace may
+/// stand, e.g. `a = 1°` (found by tests/fuzz/fuzz_robot; reproducer in
+/// tests/io/fuzz_regressions/robot/toml_non_ascii_after_value.toml). TOML allows non-ASCII
+/// text only inside strings and comments, so anything else is refused here, naming the line.
+void checkNonAsciiOnlyInStringsAndComments(const std::string& t, const fs::path& name) {
+  size_t line = 1, col = 1;
+  size_t i = 0;
+  const auto advance = [&](size_t n) {
+    for (size_t k = 0; k < n && i < t.size(); ++k, ++i) {
+      if (t[i] == '\n') {
+        ++line;
+        col = 1;
+      } else if ((static_cast<unsigned char>(t[i]) & 0xC0) != 0x80) {
+        ++col;  // count characters, not UTF-8 continuation bytes
+      }
+    }
+  };
+  while (i < t.size()) {
+    const char c = t[i];
+    if (c == '#') {
+      while (i < t.size() && t[i] != '\n') advance(1);
+    } else if (c == '"' || c == '\'') {
+      const bool multi = t.compare(i, 3, std::string(3, c)) == 0;
+      const size_t open = multi ? 3 : 1;
+      advance(open);
+      while (i < t.size()) {
+        if (c == '"' && t[i] == '\\') {
+          advance(2);
+        } else if (multi ? t.compare(i, 3, std::string(3, c)) == 0 : t[i] == c) {
+          advance(open);
+          // A multi-line string may end with up to two more quotes ("""a"""").
+          while (multi && i < t.size() && t[i] == c) advance(1);
+          break;
+        } else if (!multi && t[i] == '\n') {
+          break;  // unterminated: toml++ reports it
+        } else {
+          advance(1);
+        }
+      }
+    } else if (static_cast<unsigned char>(c) >= 0x80) {
+      throwBadInput(name.string() + ":" + std::to_string(line) + ":" + std::to_string(col) +
+                    ": TOML syntax error: a non-ASCII character outside a string or comment "
+                    "(quote the value or key)");
+    } else {
+      advance(1);
+    }
+  }
+}
+
 }  // namespace
 
 ConfigDoc parseToml(const std::string& text, const fs::path& name) {
   ConfigDoc doc;
   doc.file = name;
+  checkNonAsciiOnlyInStringsAndComments(text, name);
   try {
     toml::table t = toml::parse(text, name.string());
     doc.root = std::make_shared<json>(convert(t, "", doc.lines));

@@ -184,6 +184,17 @@ FrameByFrameResult runFrameByFrame(const cp::CoupledModel& model, const VecX& q0
     in.support_polygon = physics::contact::supportPolygon(stance_xy);
     rec.support_polygon = in.support_polygon;
     physics::multibody::difference(sk, data.q, qbar[static_cast<size_t>(i + 1)], in.dq_target);
+    if (!in.dq_target.allFinite()) {  // NaN guard: a non-finite plan stops the pass here
+      Eigen::Index k = 0;
+      while (k < in.dq_target.size() && std::isfinite(in.dq_target[k])) ++k;
+      res.failure = "frame " + std::to_string(i) +
+                    ", stage targets: the plan's joint positions "
+                    "for frame " +
+                    std::to_string(i + 1) + " give a non-finite step (entry " + std::to_string(k) +
+                    "); frames before it are kept";
+      res.failed_frame = i;
+      break;
+    }
     in.dq_prev = dq_prev;
     in.tau_prev = tau_prev;
     // ---- condense and solve ----
@@ -217,7 +228,9 @@ FrameByFrameResult runFrameByFrame(const cp::CoupledModel& model, const VecX& q0
       break;
     }
     if (!data.q.allFinite() || !data.fem.x.allFinite()) {
-      res.failure = "frame " + std::to_string(i) + ": the step left non-finite values";
+      res.failure = "frame " + std::to_string(i) + ", stage coupled step: " +
+                    (data.q.allFinite() ? "skin positions x" : "joint positions q") +
+                    " are not finite; frames before it are kept";
       res.failed_frame = i;
       break;
     }

@@ -4,7 +4,9 @@
 #include "physics/coupling/coupled_step.h"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
+#include <utility>
 
 #include "core/error.h"
 #include "core/timer.h"
@@ -81,6 +83,34 @@ void checkActuation(const StepContext& c, const Actuation& act) {
     for (const JointDrive drive : act.drive)
       if (drive != JointDrive::kTorque)
         throwBadInput(what() + ": servo or imposed joints need target angles");
+  // NaN guard on the inputs: the first non-finite entry stops the step before it starts.
+  const auto joint = [&](Eigen::Index j) {
+    return "joint " + std::to_string(j) + " '" +
+           c.m.skeleton.links[static_cast<size_t>(j + 1)].joint_name + "'";
+  };
+  for (Eigen::Index j = 0; j < act.torque_nm.size(); ++j)
+    if (!std::isfinite(act.torque_nm[j]))
+      throwNumerical(what() + ", stage actuation: torque_nm of " + joint(j) + " is not finite");
+  for (Eigen::Index j = 0; j < act.target_rad.size(); ++j)
+    if (!std::isfinite(act.target_rad[j]))
+      throwNumerical(what() + ", stage actuation: target_rad of " + joint(j) + " is not finite");
+  for (Eigen::Index k = 0; k < act.skin_force_n.size(); ++k)
+    if (!std::isfinite(act.skin_force_n[k]))
+      throwNumerical(what() + ", stage actuation: skin_force_n of skin vertex " +
+                     std::to_string(k / 3) + " is not finite");
+}
+
+/// The name and first index of the first non-finite quantity of the step's result, or "".
+std::string firstNonFiniteResult(const CoupledData& d) {
+  const std::pair<const char*, const VecX*> quantities[] = {{"joint positions q", &d.ws.q_next},
+                                                            {"joint velocities v", &d.ws.v_next},
+                                                            {"skin positions x", &d.y},
+                                                            {"skin velocities", &d.ws.xd_next}};
+  for (const auto& [name, value] : quantities)
+    for (Eigen::Index i = 0; i < value->size(); ++i)
+      if (!std::isfinite((*value)[i]))
+        return std::string(name) + " (entry " + std::to_string(i) + ")";
+  return "";
 }
 
 void saveStartState(CoupledData& d) {
@@ -179,11 +209,10 @@ void commit(const StepContext& c, CoupledStepReport& rep) {
                                          ws.glue_exact.segment<3>(3 * i))
                                             .norm());
   ws.xd_next = (d.y - ws.x_start) / c.dt;
-  if (!ws.q_next.allFinite() || !ws.v_next.allFinite() || !d.y.allFinite() ||
-      !ws.xd_next.allFinite()) {
+  if (const std::string bad = firstNonFiniteResult(d); !bad.empty()) {
     restoreStartState(d);
-    throwNumerical(stepName(d.step_index) +
-                   ": non-finite state after the solve; the previous state is kept");
+    throwNumerical(stepName(d.step_index) + ", stage solve: " + bad +
+                   " is not finite; the previous state is kept");
   }
   for (int i = 0; i < c.ng; ++i)
     d.glue_force.segment<3>(3 * i) = d.grad.segment<3>(3 * m.glue[static_cast<size_t>(i)].vertex);

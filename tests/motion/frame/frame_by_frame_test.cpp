@@ -145,6 +145,20 @@ TEST(FrameByFrame, AFailingQpEndsThePassSayingWhichFrameAndWhy) {
   EXPECT_NE(res.failure.find("iteration limit"), std::string::npos) << res.failure;
 }
 
+TEST(FrameByFrame, ANonFinitePlanFrameStopsThePassNamingFrameStageAndQuantity) {
+  const Beetle& b = beetle();
+  const motion::GaitPlan plan = standingPlan(b.design, 4, b.model.timestep_s);
+  std::vector<VecX> qbar(4, b.q0);
+  qbar[2][7] = std::nan("");  // the first joint's angle in the plan's frame 2
+  const auto res = motion::runFrameByFrame(b.model, b.q0, b.design.skinning, b.groups, plan, qbar);
+  EXPECT_EQ(res.failed_frame, 1);
+  ASSERT_EQ(res.frames.size(), 1u) << "the frame before the NaN is kept";
+  EXPECT_TRUE(res.frames[0].q.allFinite());
+  EXPECT_EQ(res.failure.rfind("frame 1, stage targets: the plan's joint positions for frame 2", 0),
+            0u)
+      << res.failure;
+}
+
 TEST(FrameByFrame, InconsistentInputsAreRejected) {
   const Beetle& b = beetle();
   const motion::GaitPlan plan = standingPlan(b.design, 3, b.model.timestep_s);

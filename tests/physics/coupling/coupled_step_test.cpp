@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "core/error.h"
 #include "physics/coupling/leg_fixture.h"
 #include "physics/fem/incremental_potential.h"
 #include "physics/multibody/bias_forces.h"
@@ -317,4 +318,41 @@ TEST(Condensation, PerPatchForcesAreTheWeightedPerVertexMaps) {
     EXPECT_NEAR(pp.pyramid_basis.col(k).norm(), 1.0, 1e-15);
     EXPECT_NEAR(pp.pyramid_basis.col(k).dot(pp.pyramid_basis.col(4)), 0.0, 1e-15);
   }
+}
+
+TEST(CoupledStep, NonFiniteInputsAndResultsStopTheStepNamingStageAndQuantity) {
+  Fixture f = legFixture(false, true, false);
+  cp::CoupledData d(f.model, f.q0);
+  cp::Actuation act;
+  act.drive = {cp::JointDrive::kServo};
+  act.target_rad = VecX::Zero(1);
+  cp::coupledStep(f.model, d, act);  // one good step: the state to keep
+  const VecX q = d.q, x = d.fem.x;
+  const auto message = [&](const cp::Actuation& a) -> std::string {
+    try {
+      cp::coupledStep(f.model, d, a);
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kNumerical) << e.what();
+      return e.what();
+    }
+    ADD_FAILURE() << "a NaN did not stop the step";
+    return "";
+  };
+  act.target_rad[0] = std::nan("");
+  const std::string m = message(act);
+  EXPECT_NE(m.find("coupled step 1, stage actuation: target_rad of joint 0 '" +
+                   f.model.skeleton.links[1].joint_name + "' is not finite"),
+            std::string::npos)
+      << m;
+  EXPECT_EQ(d.q, q);
+  EXPECT_EQ(d.fem.x, x);
+  // A NaN parameter (the servo gain) passes the inputs and is caught after the solve, which
+  // keeps the previous state.
+  act.target_rad[0] = 0.1;
+  f.model.servo.kp_nm_per_rad = std::nan("");
+  const std::string s = message(act);
+  EXPECT_NE(s.find("coupled step 1, stage solve: "), std::string::npos) << s;
+  EXPECT_NE(s.find("is not finite; the previous state is kept"), std::string::npos) << s;
+  EXPECT_EQ(d.q, q);
+  EXPECT_EQ(d.fem.x, x);
 }
