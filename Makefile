@@ -62,6 +62,23 @@ fuzz-build: configure
 fuzz: fuzz-build
 	@bash scripts/run_fuzz.sh $(FUZZ_DIR) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
+# AddressSanitizer + UndefinedBehaviorSanitizer (gcc) in $(SANITIZE_DIR), then the default test
+# suite there. SANITIZE_TARGETS limits the build (e.g. "test_io test_core test_mesh") and
+# SANITIZE_CTEST_ARGS the tests (e.g. "-L 'io|core|mesh'"). Leak checking is off: OSMesa,
+# fontconfig and OpenBLAS keep allocations until exit.
+SANITIZE_TARGETS ?=
+SANITIZE_CTEST_ARGS ?=
+SANITIZE_FLAGS = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+sanitize: deps
+	@cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=Release \
+	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" \
+	  -DCMAKE_SHARED_LINKER_FLAGS="$(SANITIZE_FLAGS)" \
+	  $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache) > /dev/null
+	@cmake --build $(SANITIZE_DIR) -j $(JOBS) $(if $(SANITIZE_TARGETS),--target skinbot $(SANITIZE_TARGETS))
+	@cd $(SANITIZE_DIR) && ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 \
+	  ctest --output-on-failure -j $(JOBS) $(SANITIZE_CTEST_ARGS)
+
 format:
 	@find src tests -name '*.cpp' -o -name '*.h' | xargs clang-format -i
 

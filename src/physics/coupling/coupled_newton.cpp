@@ -84,8 +84,8 @@ double newtonDirection(const StepContext& c, const JointSetup& js, int it, bool 
   ws.dyg.noalias() = d.Jg * d.dw;
   rep.skeleton_s += nowSeconds() - t0;
   if (!d.dw.allFinite() || !d.dy.allFinite())
-    throwNumerical(stepName(rep.step_index) + ": non-finite Newton step at iteration " +
-                   std::to_string(it));
+    throwNumerical(stepName(rep.step_index) + ", stage Newton direction: the step (dw, dy) is " +
+                   "not finite at Newton iteration " + std::to_string(it));
   return d.g_w.dot(d.dw) + ws.gF.dot(d.dy) + ws.gG.dot(ws.dyg);
 }
 
@@ -107,6 +107,10 @@ LineSearch lineSearch(const StepContext& c, const JointSetup& js, const fem::New
                       double phi, double slope, CoupledStepReport& rep) {
   CoupledData& d = c.d;
   LineSearch ls;
+  if (std::isnan(phi) || std::isnan(slope))  // NaN guard: no step length can help
+    throwNumerical(stepName(rep.step_index) + ", stage line search: the merit (incremental " +
+                   "potential) " + (std::isnan(phi) ? "value" : "slope") +
+                   " is NaN at the current iterate (a non-finite parameter or state)");
   for (int h = 0; h <= opt.max_line_search_halvings; ++h) {
     d.w_trial = d.w + ls.alpha * d.dw;
     d.y_trial = d.y + ls.alpha * d.dy;
@@ -169,8 +173,8 @@ NewtonResult solveRound(const StepContext& c, const JointSetup& js, const fem::N
     rep.assembly_s += nowSeconds() - t0;
     rep.collision_s += sv.collision_s;
     if (!std::isfinite(sv.resid))
-      throwNumerical(stepName(rep.step_index) + ": non-finite gradient at Newton iteration " +
-                     std::to_string(it));
+      throwNumerical(stepName(rep.step_index) + ", stage assembly: the gradient (force " +
+                     "residual) is not finite at Newton iteration " + std::to_string(it));
     if (sv.resid <= force_tol) {
       res.converged = true;
       break;

@@ -346,13 +346,15 @@ TEST(CoupledStep, NonFiniteInputsAndResultsStopTheStepNamingStageAndQuantity) {
       << m;
   EXPECT_EQ(d.q, q);
   EXPECT_EQ(d.fem.x, x);
-  // A NaN parameter (the servo gain) passes the inputs and is caught after the solve, which
-  // keeps the previous state.
+  // A NaN parameter (the servo gain) passes the input check and stops the Newton solve at its
+  // line search, naming the stage and the quantity; the previous state is kept.
   act.target_rad[0] = 0.1;
   f.model.servo.kp_nm_per_rad = std::nan("");
   const std::string s = message(act);
-  EXPECT_NE(s.find("coupled step 1, stage solve: "), std::string::npos) << s;
-  EXPECT_NE(s.find("is not finite; the previous state is kept"), std::string::npos) << s;
+  EXPECT_NE(s.find("coupled step 1, stage line search: the merit (incremental potential) value "
+                   "is NaN"),
+            std::string::npos)
+      << s;
   EXPECT_EQ(d.q, q);
   EXPECT_EQ(d.fem.x, x);
 }
