@@ -42,7 +42,7 @@ std::pair<std::uint64_t, std::uint64_t> declaredSize(const std::string& b,
   static const char kPng[] = "\x89PNG\r\n\x1a\n";
   if (b.size() >= 8 && b.compare(0, 8, kPng, 8) == 0) {
     if (b.size() < 24 || b.compare(12, 4, "IHDR") != 0)
-      throwBadInput("image '" + name + "': PNG without an IHDR header chunk");
+      throwIo("cannot read image '" + name + "': PNG without an IHDR header chunk");
     return {be32(b, 16), be32(b, 20)};
   }
   if (b.size() >= 3 && static_cast<unsigned char>(b[0]) == 0xFF &&
@@ -65,9 +65,9 @@ std::pair<std::uint64_t, std::uint64_t> declaredSize(const std::string& b,
       if (len < 2) break;
       at += 2 + len;
     }
-    throwBadInput("image '" + name + "': JPEG without a frame header (SOF) giving its size");
+    throwIo("cannot read image '" + name + "': JPEG without a frame header (SOF) giving its size");
   }
-  throwBadInput("image '" + name + "': not a PNG or JPEG file");
+  throwIo("cannot read image '" + name + "': not a PNG or JPEG file");
 }
 
 }  // namespace
@@ -76,15 +76,15 @@ Image readImage(const std::filesystem::path& path) {
   const std::string bytes = io::readFileWithin(path, io::kMaxInputBytes);
   const auto [w, h] = declaredSize(bytes, path.string());
   if (w == 0 || h == 0)
-    throwBadInput("image '" + path.string() + "': header declares " + std::to_string(w) + " x " +
-                  std::to_string(h) + " pixels");
+    throwIo("cannot read image '" + path.string() + "': its header declares " + std::to_string(w) +
+            " x " + std::to_string(h) + " pixels");
   io::checkLimit(io::kMaxImagePixels, w * h, "image '" + path.string() + "'");
   const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
   cv::Mat m;
   try {
     m = cv::imdecode(raw, cv::IMREAD_COLOR);
   } catch (const cv::Exception& e) {
-    throwBadInput("image '" + path.string() + "' cannot be decoded: " + e.what());
+    throwIo("cannot read image '" + path.string() + "': " + e.what());
   }
   if (m.empty()) throwIo("cannot read image '" + path.string() + "' (missing or not an image)");
   cv::Mat rgb;

@@ -31,8 +31,8 @@ void writePng(const std::filesystem::path& path, const Image& image);
 
 /// Reads a PNG or JPEG into 8-bit RGB (alpha dropped, grey expanded). The header's size is
 /// checked before decoding (io/input_limits.h: SKINBOT_MAX_IMAGE_PIXELS, 8192² by default).
-/// Throws Error(kIo) naming the path when it is missing or cannot be decoded, Error(kBadInput)
-/// when it is neither PNG nor JPEG or declares too many pixels.
+/// Throws Error(kIo) "cannot read image '<path>': ..." when it is missing, neither PNG nor JPEG
+/// or cannot be decoded, Error(kBadInput) naming the limit when it declares too many pixels.
 Image readImage(const std::filesystem::path& path);
 
 }  // namespace skinbot::report
