@@ -14,7 +14,7 @@ FUZZ_DIR ?= build-fuzz
 FUZZ_TARGETS ?= obj stl ply off robot scenario targets_csv png
 SANITIZE_DIR ?= build-sanitize
 
-.PHONY: all deps configure build build-cli demo test package bench format clean fuzz fuzz-build sanitize
+.PHONY: all deps configure build build-cli demo test package bench format clean fuzz fuzz-build sanitize sanitize-io
 
 all: build
 
@@ -78,6 +78,10 @@ sanitize: deps
 	@cd $(SANITIZE_DIR) && ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 \
 	  ctest --output-on-failure -j $(JOBS) $(SANITIZE_CTEST_ARGS)
+
+# The io tests alone under ASan + UBSan (scripts/sanitize_io.sh): minutes instead of hours.
+sanitize-io: deps
+	@bash scripts/sanitize_io.sh $(abspath build-sanitize-io)
 
 format:
 	@find src tests -name '*.cpp' -o -name '*.h' | xargs clang-format -i
