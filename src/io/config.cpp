@@ -1,6 +1,7 @@
 #include "io/config.h"
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -81,11 +82,18 @@ void checkNonAsciiOnlyInStringsAndComments(const std::string& t, const fs::path&
       }
     }
   };
+  // A quote opens a string only where TOML has one: a value (after '=', '[', ',', '{') or a
+  // key (at the start of a line, after '.', '[', '{' or ','). Elsewhere (`a = 33"x°"`) it is
+  // an ordinary character, so the text after it is checked too (toml++ reads on past it).
+  char prev = '\n';  // the last character outside strings and comments other than space/tab
   while (i < t.size()) {
     const char c = t[i];
+    const bool string_start =
+        (c == '"' || c == '\'') && prev != '\0' && std::strchr("\n=[,{.", prev) != nullptr;
+    if (c != ' ' && c != '\t' && c != '#') prev = c;
     if (c == '#') {
       while (i < t.size() && t[i] != '\n') advance(1);
-    } else if (c == '"' || c == '\'') {
+    } else if (string_start) {
       const bool multi = t.compare(i, 3, std::string(3, c)) == 0;
       const size_t open = multi ? 3 : 1;
       advance(open);

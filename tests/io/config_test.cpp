@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "core/error.h"
 
 using namespace skinbot;
@@ -65,4 +67,22 @@ TEST(Config, ChoiceListsTheAllowedValues) {
   const io::ConfigDoc doc = io::parseToml("gait = \"gallop\"\n", "g.toml");
   const std::string e = errorOf([&] { io::ConfigSection(doc).choice("gait", {"walk", "trot"}); });
   EXPECT_NE(e.find("\"walk\", \"trot\""), std::string::npos) << e;
+}
+
+// The guard in front of toml++ 3.3's TOML_UNREACHABLE (README "Robustness"): non-ASCII text is
+// fine in strings and comments and refused elsewhere, naming the line and column.
+TEST(Config, NonAsciiOutsideStringsAndCommentsIsRefusedBeforeTomlpp) {
+  const io::ConfigDoc ok = io::parseToml(
+      "# limits ±90°\na = \"±90°\"  # ° again\nb = ['°', \"\"\"x\n°\"\"\"]\n\"k°\" = 1\n",
+      "t.toml");
+  EXPECT_EQ(ok.root->size(), 3u);
+  for (const char* bad : {"a = 1°\n", "a = 1\n° = 2\n", "a = 33\"±\"\n", "[t]\nx = [1, °]\n"}) {
+    const std::string m = errorOf([&] { (void)io::parseToml(bad, "bad.toml"); });
+    EXPECT_NE(m.find("bad.toml:"), std::string::npos) << bad << m;
+    EXPECT_NE(m.find("non-ASCII character outside a string or comment"), std::string::npos)
+        << bad << m;
+  }
+  EXPECT_EQ(
+      errorOf([&] { (void)io::parseToml("x = 1\na = 1°\n", "p.toml"); }).rfind("p.toml:2:6: ", 0),
+      0u);
 }
