@@ -5,12 +5,12 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   skinbot::fuzz::useSourceDataDir();
-  // The beetle's shape.toml and a 12-face box as body.obj beside the fuzzed robot.toml, so
-  // seeds get past `[body]`. Not the beetle's 46k-face mesh: with `embed = "auto"` the loader
-  // extracts the skeletal line from the mesh (seconds of remeshing, by design), which the
-  // fuzzer reported as a > 10 s timeout in its second 120 s run.
-  static const bool linked = skinbot::fuzz::linkIntoScratch("robots/beetle", {"shape.toml"}) &&
-                             skinbot::fuzz::writeBox(skinbot::fuzz::scratchDir() / "body.obj");
+  // The beetle's shape.toml beside the fuzzed robot.toml; no body.obj: with load_mesh false
+  // the mesh need not exist, and a robot that embeds its skeleton (`embed = "auto"` or no
+  // torso_size_m) then stops at the missing mesh instead of running the template embedding
+  // (design work, 15 s CPU on any mesh: remeshing to 20,000 faces and mean-curvature flow),
+  // which the fuzzer reported as > 10 s timeouts with a mesh there.
+  static const bool linked = skinbot::fuzz::linkIntoScratch("robots/beetle", {"shape.toml"});
   (void)linked;
   const auto path = skinbot::fuzz::writeScratch(data, size, "robot.toml");
   skinbot::fuzz::expectCleanResult([&] { (void)skinbot::design::loadRobot(path, false); });

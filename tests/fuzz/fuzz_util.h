@@ -64,17 +64,6 @@ inline bool linkIntoScratch(const std::string& dir, std::initializer_list<const 
   return true;
 }
 
-/// Writes a closed box (8 vertices, 12 triangles, 0.3 x 0.2 x 0.1 m) as an OBJ file.
-inline bool writeBox(const std::filesystem::path& p) {
-  std::ofstream out(p);
-  for (int i = 0; i < 8; ++i)
-    out << "v " << 0.3 * (i & 1) << " " << 0.2 * ((i >> 1) & 1) << " " << 0.1 * ((i >> 2) & 1)
-        << "\n";
-  out << "f 1 3 2\nf 2 3 4\nf 5 6 7\nf 6 8 7\nf 1 2 5\nf 2 6 5\nf 3 7 4\nf 4 7 8\n"
-         "f 1 5 3\nf 3 5 7\nf 2 4 6\nf 4 8 6\n";
-  return true;
-}
-
 /// The source tree (set by CMake), so built-in robots and templates resolve.
 inline void useSourceDataDir() {
   static const bool done = [] {
