@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "core/error.h"
+#include "design/parts/beetle_parts.h"
 #include "design/parts/link_part.h"
 #include "design/robot_spec.h"
 #include "mesh/mesh_check.h"
@@ -15,22 +16,8 @@ using namespace skinbot;
 
 namespace {
 
-const design::RobotSpec& beetle() {
-  static const design::RobotSpec r =
-      design::loadRobot(SKINBOT_SOURCE_DIR "/robots/beetle/robot.toml", false);
-  return r;
-}
-
-const std::vector<design::LinkPart>& beetleParts() {
-  static const std::vector<design::LinkPart> parts = [] {
-    const auto t0 = std::chrono::steady_clock::now();
-    auto p = design::buildLinkParts(beetle());
-    std::printf("beetle link parts: %zu built in %.2f s\n", p.size(),
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    return p;
-  }();
-  return parts;
-}
+using skinbot::test::beetleParts;
+using skinbot::test::beetleSpec;
 
 /// Lengthens link `li` by `extra` m and moves its descendants so the chain stays connected.
 design::RobotSpec lengthened(design::RobotSpec r, int li, double extra) {
@@ -48,7 +35,7 @@ design::RobotSpec lengthened(design::RobotSpec r, int li, double extra) {
 
 TEST(PartsLink, BeetlePartsAreWatertightAndHoldTheirSegments) {
   const auto& parts = beetleParts();
-  const auto& robot = beetle();
+  const auto& robot = beetleSpec();
   ASSERT_EQ(parts.size(), robot.links.size());
   for (size_t i = 0; i < parts.size(); ++i) {
     const design::LinkPart& p = parts[i];
@@ -81,7 +68,7 @@ TEST(PartsLink, BeetlePartsAreWatertightAndHoldTheirSegments) {
 }
 
 TEST(PartsLink, BaysHoldTheServoWithTheShaftOnTheJointAxis) {
-  const auto& robot = beetle();
+  const auto& robot = beetleSpec();
   const Vec3& s = robot.motor.size_m;
   for (const design::LinkPart& p : beetleParts())
     for (const design::MotorBay& b : p.bays) {
@@ -103,7 +90,7 @@ TEST(PartsLink, BaysHoldTheServoWithTheShaftOnTheJointAxis) {
 }
 
 TEST(PartsLink, PilotHolesDoNotScaleWithTheLink) {
-  const auto& robot = beetle();
+  const auto& robot = beetleSpec();
   const int li = robot.linkIndex("front_left_lower_leg");
   ASSERT_GE(li, 0);
   const design::RobotSpec longer = lengthened(robot, li, 0.05);
@@ -140,7 +127,7 @@ TEST(PartsLink, PilotHolesDoNotScaleWithTheLink) {
 }
 
 TEST(PartsLink, HollowBeamIsLighterAndStillClosed) {
-  const auto& robot = beetle();
+  const auto& robot = beetleSpec();
   const int li = robot.linkIndex("rear_right_foot");
   design::LinkPartOptions o;
   const design::LinkPart solid = design::buildLinkPart(robot, li, o);
