@@ -5,21 +5,10 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "support/bad_input.h"
 
 using namespace skinbot;
-
-namespace {
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kBadInput);
-    return e.what();
-  }
-  ADD_FAILURE() << "no error";
-  return "";
-}
-}  // namespace
+using skinbot::test::badInputMessage;
 
 TEST(Config, ReadsTypedValuesWithDefaults) {
   const io::ConfigDoc doc =
@@ -38,13 +27,13 @@ TEST(Config, ErrorsNameFileLineKeyAndExpectation) {
   const io::ConfigDoc doc =
       io::parseToml("[motion]\nspeed_m_s = \"fast\"\nsteps = 3\n", "scenario.toml");
   const io::ConfigSection m = io::ConfigSection(doc).section("motion");
-  std::string e = errorOf([&] { m.number("speed_m_s", 0, 2); });
+  std::string e = badInputMessage([&] { m.number("speed_m_s", 0, 2); });
   EXPECT_NE(e.find("scenario.toml:2"), std::string::npos) << e;
   EXPECT_NE(e.find("motion.speed_m_s"), std::string::npos) << e;
   EXPECT_NE(e.find("expected a number"), std::string::npos) << e;
-  e = errorOf([&] { m.integer("steps", 5, 10); });
+  e = badInputMessage([&] { m.integer("steps", 5, 10); });
   EXPECT_NE(e.find("out of range [5, 10]"), std::string::npos) << e;
-  e = errorOf([&] { m.number("missing_key", 0, 1); });
+  e = badInputMessage([&] { m.number("missing_key", 0, 1); });
   EXPECT_NE(e.find("missing"), std::string::npos) << e;
 }
 
@@ -52,20 +41,22 @@ TEST(Config, UnknownKeysAreRejectedWithTheAllowedOnes) {
   const io::ConfigDoc doc = io::parseToml("[s]\nspeed = 1\nsped = 2\n", "x.toml");
   const io::ConfigSection s = io::ConfigSection(doc).section("s");
   s.number("speed", 0, 5);
-  const std::string e = errorOf([&] { s.finish(); });
+  const std::string e = badInputMessage([&] { s.finish(); });
   EXPECT_NE(e.find("s.sped"), std::string::npos) << e;
   EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
   EXPECT_NE(e.find("speed"), std::string::npos) << e;
 }
 
 TEST(Config, SyntaxErrorsGiveLineAndColumn) {
-  const std::string e = errorOf([] { io::parseToml("a = 1\nb = = 2\n", "broken.toml"); });
+  const std::string e = badInputMessage([] { io::parseToml("a = 1\nb = = 2\n", "broken.toml"); });
   EXPECT_NE(e.find("broken.toml:2:"), std::string::npos) << e;
 }
 
 TEST(Config, ChoiceListsTheAllowedValues) {
   const io::ConfigDoc doc = io::parseToml("gait = \"gallop\"\n", "g.toml");
-  const std::string e = errorOf([&] { io::ConfigSection(doc).choice("gait", {"walk", "trot"}); });
+  const std::string e = badInputMessage([&] {
+    io::ConfigSection(doc).choice("gait", {"walk", "trot"});
+  });
   EXPECT_NE(e.find("\"walk\", \"trot\""), std::string::npos) << e;
 }
 
@@ -77,12 +68,13 @@ TEST(Config, NonAsciiOutsideStringsAndCommentsIsRefusedBeforeTomlpp) {
       "t.toml");
   EXPECT_EQ(ok.root->size(), 3u);
   for (const char* bad : {"a = 1°\n", "a = 1\n° = 2\n", "a = 33\"±\"\n", "[t]\nx = [1, °]\n"}) {
-    const std::string m = errorOf([&] { (void)io::parseToml(bad, "bad.toml"); });
+    const std::string m = badInputMessage([&] { (void)io::parseToml(bad, "bad.toml"); });
     EXPECT_NE(m.find("bad.toml:"), std::string::npos) << bad << m;
     EXPECT_NE(m.find("non-ASCII character outside a string or comment"), std::string::npos)
         << bad << m;
   }
-  EXPECT_EQ(
-      errorOf([&] { (void)io::parseToml("x = 1\na = 1°\n", "p.toml"); }).rfind("p.toml:2:6: ", 0),
-      0u);
+  EXPECT_EQ(badInputMessage([&] {
+              (void)io::parseToml("x = 1\na = 1°\n", "p.toml");
+            }).rfind("p.toml:2:6: ", 0),
+            0u);
 }
