@@ -22,10 +22,11 @@
 #
 #  5. Library targets are unity builds too (SKINBOT_SRC_UNITY_BATCH sources per translation
 #     unit, 8 by default; the sources that include CGAL one unit per library). CPU s, one
-#     source per unit (with 3.) -> unity: skinbot_physics 151 -> 125, the CGAL sources of
-#     skinbot_mesh (mesh_repair, mesh_boolean, remesh, mesh_distance) 242 -> 164; all library
-#     sources 706 s (1190 s one each, before 3.). As for the tests, helpers in `namespace {}`
-#     need names of their own (shared constants live in core/, e.g. core/units.h).
+#     source per unit (with 3.) -> unity, measured under load: skinbot_physics 151 -> 125; the
+#     CGAL sources of skinbot_mesh (mesh_repair, mesh_boolean, remesh, mesh_distance) 164 as one
+#     unit (242 one each in an earlier profile); all library sources 706 (1190 one each,
+#     before 3.). As for the tests, helpers in `namespace {}` need names of their own (shared
+#     constants live in core/, e.g. core/units.h).
 #
 # 1 and 2 apply to optimised builds (Release, RelWithDebInfo) only; a Debug build keeps -O0.
 # SKINBOT_FAST_BUILD=OFF builds everything with the build type's flags.
