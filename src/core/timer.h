@@ -1,8 +1,11 @@
 #pragma once
 /// Wall-clock stage timers that feed summary.json and the reports.
 #include <chrono>
+#include <cstdio>
 #include <map>
 #include <string>
+
+#include "core/log.h"
 
 namespace skinbot {
 
@@ -16,11 +19,15 @@ class StageTimes {
   std::map<std::string, double> seconds_;
 };
 
-/// Measures from construction to stop() (or destruction) and adds it to a StageTimes.
+/// Measures from construction to stop() (or destruction) and adds it to a StageTimes. Each
+/// stage reports its start and its duration on the log (stderr): "stage surface ..." and
+/// "stage surface: 5.56 s", so that a long command shows where it is.
 class ScopedStage {
  public:
   ScopedStage(StageTimes& times, std::string stage)
-      : times_(&times), stage_(std::move(stage)), start_(std::chrono::steady_clock::now()) {}
+      : times_(&times), stage_(std::move(stage)), start_(std::chrono::steady_clock::now()) {
+    log::info("stage " + stage_ + " ...");
+  }
   ~ScopedStage() { stop(); }
   ScopedStage(const ScopedStage&) = delete;
   ScopedStage& operator=(const ScopedStage&) = delete;
@@ -31,6 +38,9 @@ class ScopedStage {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     times_->add(stage_, s);
     times_ = nullptr;
+    char buf[32];
+    std::snprintf(buf, sizeof buf, ": %.2f s", s);
+    log::info("stage " + stage_ + buf);
     return s;
   }
 

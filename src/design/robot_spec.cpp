@@ -107,7 +107,6 @@ std::vector<Vec3> legDirections(const ConfigSection& sk, const std::string& key,
 /// toWorldFrame); otherwise it is only scaled (built-in bodies are stored in the world frame).
 TriMesh placeBodyMesh(BodySpec& body) {
   TriMesh m = io::readMesh(body.mesh, 1.0);
-  body.intake = mesh::intakeMesh(m, mesh::IntakeOptions{}, body.mesh.string());
   const bool place = body.up_axis.has_value();
   char buf[160];
   if (place) {
@@ -119,17 +118,24 @@ TriMesh placeBodyMesh(BodySpec& body) {
     } else {
       p.scale = body.scale;
     }
+    // Rotated before the intake (an exact signed permutation of the axes), so that the
+    // intake sees the same numbers whichever axes the file uses.
     const Mat3 R = mesh::placementRotation(p);
-    TriMesh w = mesh::toWorldFrame(m, p);
-    const double ext =
-        (m.V * R.transpose()).col(0).maxCoeff() - (m.V * R.transpose()).col(0).minCoeff();
+    m.V = m.V * R.transpose();
+    body.intake = mesh::intakeMesh(m, mesh::IntakeOptions{}, body.mesh.string());
+    mesh::MeshPlacement identity = p;
+    identity.up_axis = "+z";
+    identity.forward_axis = "+x";
+    TriMesh w = mesh::toWorldFrame(m, identity);
+    const double ext = m.V.col(0).maxCoeff() - m.V.col(0).minCoeff();
     if (body.length_m) body.scale = *body.length_m / ext;
-    body.offset_m = w.V.row(0).transpose() - body.scale * R * m.V.row(0).transpose();
+    body.offset_m = w.V.row(0).transpose() - body.scale * m.V.row(0).transpose();
     std::snprintf(buf, sizeof buf, "with up %s, forward %s, %.6g m per mesh unit",
                   body.up_axis->c_str(), body.forward_axis->c_str(), body.scale);
     body.placement_text = buf;
     return w;
   }
+  body.intake = mesh::intakeMesh(m, mesh::IntakeOptions{}, body.mesh.string());
   if (body.length_m) {
     const double ext = m.V.col(0).maxCoeff() - m.V.col(0).minCoeff();
     if (ext <= 0) throwBadInput("mesh '" + body.mesh.string() + "' has zero extent along x");

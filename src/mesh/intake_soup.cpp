@@ -83,6 +83,54 @@ void SoupStages::checkThickness(const std::vector<Vec3>& P) {
          fmt(pext[1]) + " (bbox " + dims + ")");
 }
 
+void SoupStages::normalize() {
+  std::vector<char> used(s_.V.size(), 0);
+  for (const Tri& t : s_.F)
+    for (int v : t) used[v] = 1;
+  Vec3 lo = Vec3::Constant(INFINITY), hi = -lo;
+  for (size_t v = 0; v < s_.V.size(); ++v)
+    if (used[v]) lo = lo.cwiseMin(s_.V[v]), hi = hi.cwiseMax(s_.V[v]);
+  centre_ = 0.5 * (lo + hi);
+  scale_ = (hi - lo).norm();
+  auto snap = [](double x) { return std::ldexp(std::round(std::ldexp(x, 36)), -36); };
+  for (Vec3& p : s_.V) {
+    const Vec3 q = (p - centre_) / scale_;
+    p = Vec3(snap(q.x()), snap(q.y()), snap(q.z()));
+  }
+  lo = Vec3::Constant(INFINITY), hi = -lo;
+  for (size_t v = 0; v < s_.V.size(); ++v)
+    if (used[v]) lo = lo.cwiseMin(s_.V[v]), hi = hi.cwiseMax(s_.V[v]);
+  diag_ = (hi - lo).norm();
+}
+
+void SoupStages::canonicalize() {
+  const int n = static_cast<int>(s_.V.size());
+  std::vector<int> order(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    const Vec3 &p = s_.V[a], &q = s_.V[b];
+    if (p.x() != q.x()) return p.x() < q.x();
+    if (p.y() != q.y()) return p.y() < q.y();
+    return p.z() < q.z();
+  });
+  std::vector<int> id(static_cast<size_t>(n));
+  std::vector<Vec3> V(static_cast<size_t>(n));
+  std::vector<int> input(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    id[order[k]] = k;
+    V[k] = s_.V[order[k]];
+    input[k] = inputIndex(order[k]);
+  }
+  s_.V.swap(V);
+  input_index_.swap(input);
+  for (Tri& t : s_.F) {
+    for (int& v : t) v = id[v];
+    const int r = static_cast<int>(std::min_element(t.begin(), t.end()) - t.begin());
+    std::rotate(t.begin(), t.begin() + r, t.end());  // same cyclic order: same orientation
+  }
+  std::sort(s_.F.begin(), s_.F.end());
+}
+
 void SoupStages::mergeVertices() {
   const double tol = opt_.merge_tolerance_rel * diag_;
   const int n = static_cast<int>(s_.V.size());
@@ -182,8 +230,9 @@ void SoupStages::checkEdges() {
     }
   if (bad == 0) return;
   const int i = static_cast<int>(first >> 32), j = static_cast<int>(first & 0xffffffffu);
-  fail("non-manifold edge between vertices " + std::to_string(i) + " and " + std::to_string(j) +
-       " at " + fmt(0.5 * (s_.V[i] + s_.V[j])) + " shared by " + std::to_string(first_count) +
+ fail("non-manifold edge between vertices " + std::to_string(inputIndex(i)) + " and " +
+       std::to_string(inputIndex(j)) + " at " + fmt(toInput(0.5 * (s_.V[i] + s_.V[j]))) +
+       " shared by " + std::to_string(first_count) +
        " faces" + (bad > 1 ? " (" + std::to_string(bad) + " such edges in all)" : std::string()) +
        "; an edge must be shared by exactly two faces (is this two bodies touching along an "
        "edge?)");
@@ -279,8 +328,9 @@ void SoupStages::pickComponent() {
   for (const auto& [root, c] : comps) {
     if (root != best && c.area > opt_.tiny_component_area_rel * total) ++big;
     if (k++ < 6)
-      list += "; " + std::to_string(c.faces) + " faces, area " + fmt(c.area) + ", bbox " +
-              fmt(c.lo) + " to " + fmt(c.hi);
+      list += "; " + std::to_string(c.faces) + " faces, area " +
+              fmt(inputLength(inputLength(c.area))) + ", bbox " + fmt(toInput(c.lo)) + " to " +
+              fmt(toInput(c.hi));
   }
   if (big > 0)
     fail("mesh has " + std::to_string(comps.size()) + " separate components of which " +

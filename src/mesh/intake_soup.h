@@ -44,6 +44,23 @@ class SoupStages {
   void checkInput(const TriMesh& m);
   /// Sets diag_ (bounding-box diagonal of the points P); fails on a flat or thin input.
   void checkThickness(const std::vector<Vec3>& P);
+  /// Moves the soup into the intake's own frame: centred on its bounding box, divided by
+  /// diag_ (so every later stage, CGAL's included, sees the same numbers in any unit) and
+  /// snapped to a grid of 2^-36 of the diagonal (so metres, millimetres and inches of one
+  /// body give bit-identical soups). Sets diag_ to the normalized diagonal.
+  void normalize();
+  /// Renumbers the soup canonically: vertices sorted by position, each face rotated to start
+  /// at its lowest vertex, faces sorted. Makes every later stage independent of the order
+  /// of the input's vertices and faces. Records the input index of each vertex the first time.
+  void canonicalize();
+  /// A point of the normalized soup in the input's unit and frame (for messages and output).
+  [[nodiscard]] Vec3 toInput(const Vec3& p) const { return centre_ + scale_ * p; }
+  /// A length of the normalized soup in the input's unit.
+  [[nodiscard]] double inputLength(double x) const { return scale_ * x; }
+  /// The input index of soup vertex v (v itself when it has none, e.g. a split copy).
+  [[nodiscard]] int inputIndex(int v) const {
+    return v >= 0 && v < static_cast<int>(input_index_.size()) ? input_index_[v] : v;
+  }
   /// Merges vertices closer than merge_tolerance_rel * diag_ (grid hash).
   void mergeVertices();
   /// Drops faces with a repeated vertex and duplicated faces.
@@ -62,6 +79,9 @@ class SoupStages {
   IntakeReport report_;
   Soup s_;
   double diag_ = 0;
+  Vec3 centre_ = Vec3::Zero();  ///< bbox centre of the input (input unit)
+  double scale_ = 1;            ///< input units per normalized unit (the input's diagonal)
+  std::vector<int> input_index_;  ///< soup vertex -> input vertex, set by canonicalize
 };
 
 }  // namespace skinbot::mesh::intake

@@ -8,11 +8,16 @@
 //   5. checkEdges            edges shared by 3+ faces are an error (never guessed)
 //   6. splitVertices         non-manifold (bowtie) vertices: one copy per fan, copies
 //                            pulled a little into their own fan so they no longer touch
+//   2b. normalize, canonicalize  centre and divide by D, snap to 2^-36 D, sort vertices and
+//                            faces: units and element order do not reach the later stages
 //   7. orientSoup            CGAL orient_polygon_soup, then outward by signed volume
-//   8. (CGAL Surface_mesh)   degenerate faces, stitching, self-intersections (local ones
-//                            on a closed mesh: autorefine and keep the outer surface)
+//                            (then canonicalize again: flipped faces do not either)
+//   8. (CGAL Surface_mesh)   degenerate faces, stitching, small holes filled
+//                            (triangulate_refine_and_fair_hole; larger ones are an error),
+//                            self-intersections (local ones on the closed mesh: remeshed or
+//                            autorefined, the outer surface kept), degenerate faces again
 //   9. pickComponent         keep the largest component if the others are tiny
-//  10. fillHoles             small holes: triangulate_refine_and_fair_hole; else error
+//  10. fillHoles             holes left at this point: as in 8
 //  11. final orientation, volume check, checkMesh
 #ifndef CGAL_EIGEN3_ENABLED
 #define CGAL_EIGEN3_ENABLED 1
@@ -31,6 +36,7 @@
 #include <CGAL/Polygon_mesh_processing/stitch_borders.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/Euler_operations.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -71,7 +77,8 @@ class Intake : public intake::SoupStages {
   [[nodiscard]] SurfaceMesh toSurfaceMesh() const;
   /// The soup := the faces of m (vertices renumbered in m's order).
   void toSoup(const SurfaceMesh& m);
-  /// Zero-area faces with distinct vertices (needles, caps): collapsed by CGAL.
+  /// Faces of area <= degenerate_area_rel * D^2 with distinct vertices (needles, caps):
+  /// removed by CGAL when exactly flat, else collapsed (needles) or flipped (caps).
   void removeDegenerateFaces(SurfaceMesh& sm);
   /// Reverses a closed inward mesh; returns its (positive) volume.
   double orientOutward(SurfaceMesh& sm);
@@ -186,8 +193,8 @@ void Intake::checkSelfIntersections(SurfaceMesh& sm, bool may_repair) {
   fail(std::to_string(pairs.size()) +
        " pairs of faces intersect each other (the surface passes through itself); for example "
        "the faces with centroids " +
-       fmt(centroid(first.first)) + " and " + fmt(centroid(first.second)) +
-       "; all of them lie within " + fmt(lo) + " to " + fmt(hi) +
+       fmt(toInput(centroid(first.first))) + " and " + fmt(toInput(centroid(first.second))) +
+       "; all of them lie within " + fmt(toInput(lo)) + " to " + fmt(toInput(hi)) +
        "; overlapping parts must be united into one surface (a mesh boolean) before intake");
 }
 
@@ -225,10 +232,11 @@ void Intake::fillHoles(SurfaceMesh& sm) {
     if (hole.edges > opt_.max_hole_edges || hole.perimeter > opt_.max_hole_perimeter_rel * diag_)
       fail("open boundary of " + std::to_string(border_edges) + " edges in " +
            std::to_string(holes.size()) + " holes; the largest has " +
-           std::to_string(largest.edges) + " edges (perimeter " + fmt(largest.perimeter) +
-           ") around " + fmt(largest.centre) + "; holes are filled only up to " +
-           std::to_string(opt_.max_hole_edges) + " edges and perimeter " +
-           fmt(opt_.max_hole_perimeter_rel * diag_) + " (" + fmt(opt_.max_hole_perimeter_rel) +
+           std::to_string(largest.edges) + " edges (perimeter " +
+           fmt(inputLength(largest.perimeter)) + ") around " + fmt(toInput(largest.centre)) +
+           "; holes are filled only up to " + std::to_string(opt_.max_hole_edges) +
+           " edges and perimeter " + fmt(inputLength(opt_.max_hole_perimeter_rel * diag_)) +
+           " (" + fmt(opt_.max_hole_perimeter_rel) +
            " of the bbox diagonal): close the mesh or raise the limits");
   int added = 0;
   for (const Hole& hole : holes) {
@@ -238,7 +246,7 @@ void Intake::fillHoles(SurfaceMesh& sm) {
                                           std::back_inserter(new_vertices));
     if (new_faces.empty())
       fail("could not fill the hole of " + std::to_string(hole.edges) + " edges around " +
-           fmt(hole.centre));
+           fmt(toInput(hole.centre)));
     added += static_cast<int>(new_faces.size());
   }
   note(repair_names::kFilledHoles, static_cast<int>(holes.size()));
@@ -290,20 +298,60 @@ void Intake::toSoup(const SurfaceMesh& m) {
 }
 
 void Intake::removeDegenerateFaces(SurfaceMesh& sm) {
+  using Face = SurfaceMesh::Face_index;
   const double amin = opt_.degenerate_area_rel * diag_ * diag_;
-  int degenerate = 0;
-  for (auto f : sm.faces()) {
+  auto tiny = [&](Face f) {
     auto h = sm.halfedge(f);
     const Vec3 a = toVec(sm.point(sm.source(h))), b = toVec(sm.point(sm.target(h))),
                c = toVec(sm.point(sm.target(sm.next(h))));
-    degenerate += 0.5 * (b - a).cross(c - a).norm() <= amin;
-  }
+    return 0.5 * (b - a).cross(c - a).norm() <= amin;
+  };
+  int degenerate = 0;
+  for (auto f : sm.faces()) degenerate += tiny(f);
   if (degenerate == 0) return;
   const int before = static_cast<int>(sm.number_of_faces());
   if (!PMP::remove_degenerate_faces(sm))
     fail(std::to_string(degenerate) + " zero-area faces could not be removed");
   sm.collect_garbage();
-  note(repair_names::kDegenerateFaces, before - static_cast<int>(sm.number_of_faces()));
+  int fixed = before - static_cast<int>(sm.number_of_faces());
+  // CGAL removes exactly flat faces; faces under the area threshold that are not exactly
+  // flat (an autorefined sliver) go here: a needle's shortest edge is collapsed to its
+  // midpoint, a cap's longest edge is flipped.
+  for (int pass = 0; pass < 4; ++pass) {
+    std::vector<Face> todo;
+    for (auto f : sm.faces())
+      if (tiny(f)) todo.push_back(f);
+    if (todo.empty()) break;
+    bool changed = false;
+    for (Face f : todo) {
+      if (sm.is_removed(f) || !tiny(f)) continue;
+      auto h = sm.halfedge(f), shortest = h, longest = h;
+      double lo = INFINITY, hi = -INFINITY;
+      for (auto g : halfedges_around_face(h, sm)) {
+        const double len = (toVec(sm.point(sm.target(g))) - toVec(sm.point(sm.source(g)))).norm();
+        if (len < lo) lo = len, shortest = g;
+        if (len > hi) hi = len, longest = g;
+      }
+      if (lo <= 1e-3 * hi) {
+        if (!CGAL::Euler::does_satisfy_link_condition(sm.edge(shortest), sm)) continue;
+        const Point mid = CGAL::midpoint(sm.point(sm.source(shortest)), sm.point(sm.target(shortest)));
+        const auto v = CGAL::Euler::collapse_edge(sm.edge(shortest), sm);
+        sm.point(v) = mid;
+        changed = true;
+        ++fixed;
+      } else if (!sm.is_border(sm.edge(longest))) {
+        // The flip must not create an edge that exists already.
+        const auto a = sm.target(sm.next(longest)), b = sm.target(sm.next(sm.opposite(longest)));
+        if (a == b || sm.halfedge(a, b) != SurfaceMesh::null_halfedge()) continue;
+        CGAL::Euler::flip_edge(longest, sm);
+        changed = true;
+        ++fixed;
+      }
+    }
+    sm.collect_garbage();
+    if (!changed) break;
+  }
+  note(repair_names::kDegenerateFaces, fixed);
 }
 
 double Intake::orientOutward(SurfaceMesh& sm) {
@@ -321,16 +369,20 @@ void Intake::finish(double volume, TriMesh& mesh) {
   Vec3 lo = Vec3::Constant(INFINITY), hi = -lo;
   for (const Vec3& p : s_.V) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   const double box = (hi - lo).prod();
+  const Vec3 ext = scale_ * (hi - lo);
   if (volume <= opt_.min_volume_rel * box)
-    fail("mesh encloses almost no volume: " + fmt(volume) + " against a bounding box of " +
-         fmt(box) + " (" + fmt(hi.x() - lo.x()) + " x " + fmt(hi.y() - lo.y()) + " x " +
-         fmt(hi.z() - lo.z()) + "); is it a double-sided sheet?");
+    fail("mesh encloses almost no volume: " + fmt(volume * std::pow(scale_, 3)) +
+         " against a bounding box of " + fmt(ext.prod()) + " (" + fmt(ext.x()) + " x " +
+         fmt(ext.y()) + " x " + fmt(ext.z()) + "); is it a double-sided sheet?");
+  // Back to the input's unit and frame.
   mesh.V.resize(static_cast<int>(s_.V.size()), 3);
-  for (size_t v = 0; v < s_.V.size(); ++v) mesh.V.row(static_cast<int>(v)) = s_.V[v].transpose();
+  for (size_t v = 0; v < s_.V.size(); ++v)
+    mesh.V.row(static_cast<int>(v)) = toInput(s_.V[v]).transpose();
   mesh.F.resize(static_cast<int>(s_.F.size()), 3);
   for (size_t f = 0; f < s_.F.size(); ++f)
     mesh.F.row(static_cast<int>(f)) << s_.F[f][0], s_.F[f][1], s_.F[f][2];
-  report_.final_report = checkMesh(mesh, opt_.degenerate_area_rel * diag_ * diag_);
+  const double d = inputLength(diag_);
+  report_.final_report = checkMesh(mesh, opt_.degenerate_area_rel * d * d);
   if (!report_.final_report.watertight() || report_.final_report.components != 1) {
     std::string p;
     for (const auto& q : report_.final_report.problems()) p += "; " + q;
@@ -346,28 +398,36 @@ IntakeReport Intake::run(TriMesh& mesh) {
   // 1-7: the soup.
   checkInput(mesh);
   loadSoup(mesh);
+  // The same body in another unit, vertex order or face order gives the same soup from here.
+  normalize();
+  canonicalize();
   mergeVertices();
   dropBadFaces();
   checkEdges();
   splitVertices();
   orientSoup();
   compact();
-  // 8: CGAL surface mesh repairs.
+  canonicalize();  // all faces now point outward: flipped inputs give the same soup
+  // 8: CGAL surface mesh repairs. Small holes are filled first: self-intersections are
+  // repaired only on a closed surface.
   SurfaceMesh sm = toSurfaceMesh();
   removeDegenerateFaces(sm);
   note(repair_names::kStitchedEdges, static_cast<int>(PMP::stitch_borders(sm)));
   sm.collect_garbage();
+  fillHoles(sm);
   checkSelfIntersections(sm, true);
+  removeDegenerateFaces(sm);  // the repair can leave needles
   // 9: back to a soup for the component choice (deterministic face order).
   toSoup(sm);
   pickComponent();
   compact();
-  // 10-11: holes, orientation, volume.
+  // 10-11: holes left by the component choice, orientation, volume.
   sm = toSurfaceMesh();
   const int faces_before_fill = static_cast<int>(sm.number_of_faces());
   fillHoles(sm);
   if (static_cast<int>(sm.number_of_faces()) != faces_before_fill)
     checkSelfIntersections(sm, false);
+  removeDegenerateFaces(sm);
   const double volume = orientOutward(sm);
   toSoup(sm);
   finish(volume, mesh);

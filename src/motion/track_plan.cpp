@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "core/progress.h"
 #include "physics/contact/support_polygon.h"
 #include "physics/coupling/coupled_step.h"
 
@@ -127,7 +128,8 @@ TrackingResult trackPlan(const cp::CoupledModel& model, const VecX& q0, const Ve
     }
   }
   const VecX q_start = data.q;
-  for (int i = 0; i < plan.frames; ++i) {
+  Progress progress("plan: check frames", plan.frames);
+  for (int i = 0; i < plan.frames; ++i, progress.step()) {
     cp::StepMeasures m;
     if (i > 0) {
       act.target_rad = targets[static_cast<size_t>(i)];

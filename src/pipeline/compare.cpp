@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "core/progress.h"
 #include "design/robot_spec.h"
 #include "io/atomic_file.h"
 #include "pipeline/commands.h"
@@ -187,7 +188,8 @@ void writeComparisonVideo(const std::vector<RunData>& runs, const fs::path& file
         return r.snaps->cols[r.snaps->index("time_s")][f];
     return static_cast<double>(f) / fps;
   };
-  for (size_t f = 0; f < n; ++f) {
+  Progress progress("comparison.mp4: frames", static_cast<int>(n));
+  for (size_t f = 0; f < n; ++f, progress.step()) {
     const double t = frameTime(f);
     std::vector<report::Image> panels;
     for (const RunData& r : runs) {

@@ -16,6 +16,7 @@
 #include "core/build_config.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "core/progress.h"
 #include "core/timer.h"
 #include "design/design_robot.h"
 #include "design/robot_spec.h"
@@ -214,7 +215,8 @@ int runScenario(const Scenario& sc, const fs::path& out) {
     report::video::VideoWriter writer;
     const fs::path rel = "video/turntable.mp4";
     writer.open(out / rel, sc.output.width_px, sc.output.height_px, sc.output.fps);
-    for (int f = 0; f < frames; ++f) {
+    Progress progress("video turntable.mp4: frames", frames);
+    for (int f = 0; f < frames; ++f, progress.step()) {
       const double angle = 2.0 * std::numbers::pi * f / frames;
       report::Image frame = renderer->render(scene, orbitCamera(base, angle));
       report::video::labelPanel(&frame, robot.title + ": designed robot, turntable",

@@ -15,6 +15,7 @@
 #include "core/build_config.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "core/progress.h"
 #include "core/timer.h"
 #include "design/robot_spec.h"
 #include "io/atomic_file.h"
@@ -73,7 +74,8 @@ LoopResult runSteps(const Scenario& sc, const SkinnedRobot& sr, cp::CoupledData&
       if (l.parent >= 0) out.targets_csv << "," << l.joint_name << "_target_rad";
     out.targets_csv << "\n";
   }
-  for (int s = 0; s < out.steps_requested; ++s) {
+  Progress progress("simulate: steps", out.steps_requested);
+  for (int s = 0; s < out.steps_requested; ++s, progress.step()) {
     const double t_next = (s + 1) * model.timestep_s;
     if (drive == cp::JointDrive::kTorque)
       act.torque_nm = table ? table->at(t_next) : VecX::Zero(nj);

@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 
+#include "core/progress.h"
 #include "io/atomic_file.h"
 #include "pipeline/simulation_scene.h"
 #include "report/format_quantity.h"
@@ -50,7 +51,10 @@ std::string writeSimulationVideo(const fs::path& file, const SimulationRecord& r
   report::video::VideoWriter writer;
   writer.open(file, ro.width, ro.height, output.fps);
   std::optional<report::render::Camera> cam;
+  Progress progress("video " + file.filename().string() + ": frames",
+                    static_cast<int>(rec.frames.size()));
   for (const FrameSnapshot& f : rec.frames) {
+    progress.step();
     const report::render::Scene scene = simulationScene(f, faces, stress_hi, weight_n);
     if (!cam)
       cam = report::render::cameraPreset(report::render::CameraPreset::kPerspective,

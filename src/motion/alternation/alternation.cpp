@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "core/progress.h"
 #include "core/timer.h"
 
 namespace skinbot::motion {
@@ -96,7 +97,8 @@ AlternationResult alternate(const GaitPlan& plan, const std::vector<SpacetimeFoo
   const bool frame_pass = options.skin_model == "full" && options.frame_by_frame &&
                           !in.sole_groups.empty() && rounds > 0;
   SpacetimeSolveOptions so = spacetime;
-  for (int r = 0; r <= rounds; ++r) {
+  Progress progress("plan: alternation rounds", rounds + 1);
+  for (int r = 0; r <= rounds; ++r, progress.step()) {
     const double t0 = nowSeconds();
     AlternationRound round;
     round.round = r;

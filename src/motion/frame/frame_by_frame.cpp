@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/progress.h"
 #include "core/timer.h"
 #include "physics/contact/support_polygon.h"
 #include "physics/coupling/coupled_data.h"
@@ -162,7 +163,8 @@ FrameByFrameResult runFrameByFrame(const cp::CoupledModel& model, const VecX& q0
   in.dq_target = VecX::Zero(nv);
   std::vector<double> t_frame, t_asm, t_fac, t_sol, t_cond, t_qp, t_step;
 
-  for (int i = 0; i + 1 < plan.frames; ++i) {
+  Progress progress("plan: frame-by-frame frames", plan.frames - 1);
+  for (int i = 0; i + 1 < plan.frames; ++i, progress.step()) {
     FrameRecord rec;
     rec.frame = i;
     rec.t_s = (i + 1) * dt;
