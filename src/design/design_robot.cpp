@@ -28,7 +28,8 @@ std::string fmt(double v, int prec = 3) {
 }
 
 /// The skin's outer surface at about `surface_vertices` vertices and the SkinBody under it.
-void buildOuterSurface(const RobotSpec& robot, int surface_vertices, DesignedRobot& out,
+void buildOuterSurface(const RobotSpec& robot, int surface_vertices, bool cut_soles,
+                       const FlatSoleOptions& sole_options, DesignedRobot& out,
                        std::unique_ptr<BodyShape>& shape,
                        std::shared_ptr<mesh::MeshDistance>& body_distance) {
   if (robot.body.shape) {
@@ -82,6 +83,11 @@ void buildOuterSurface(const RobotSpec& robot, int surface_vertices, DesignedRob
     if (out.surface_relax.invisible_final > 0)
       out.warnings.push_back(std::to_string(out.surface_relax.invisible_final) +
                              " vertices of the body surface still have no inward offset direction");
+    // Feet too round or too small for five sole patches get a flat, refined sole.
+    if (cut_soles) {
+      out.flat_soles = makeFlatSoles(out.smooth_surface, robot, sole_options);
+      for (const std::string& l : out.flat_soles.lines()) out.warnings.push_back(l);
+    }
     // The thin-part clamp samples the distance to the surface the shell is built on.
     body_distance = std::make_shared<mesh::MeshDistance>(out.smooth_surface);
   }
@@ -245,7 +251,7 @@ DesignedRobot designRobot(const RobotSpec& robot, const DesignOptions& opt) {
   std::shared_ptr<mesh::MeshDistance> body_distance;
   {
     ScopedStage st(d.times, "surface");
-    buildOuterSurface(robot, skin_vertices / 2, d, shape, body_distance);
+    buildOuterSurface(robot, skin_vertices / 2, opt.cut_soles, opt.soles, d, shape, body_distance);
   }
 
   SkinBody body;
@@ -289,7 +295,7 @@ DesignedRobot designRobot(const RobotSpec& robot, const DesignOptions& opt) {
     // contact candidate); the stages that need the patches (the motion stage's contact
     // groups) say so when they find none.
     try {
-      d.soles = findSolePatches(d.outer_surface, robot);
+      d.soles = findSolePatches(d.outer_surface, robot, opt.soles.patches);
     } catch (const Error& e) {
       d.warnings.push_back(std::string("no sole patches at this skin resolution: ") + e.what());
     }

@@ -22,6 +22,7 @@
 #include "design/clearance.h"
 #include "design/fabrication/skin_mold.h"
 #include "design/fabrication/skin_pieces.h"
+#include "design/flat_soles.h"
 #include "design/folding_regions.h"
 #include "design/glue_vertices.h"
 #include "design/parts/bill_of_materials.h"
@@ -46,6 +47,10 @@ struct DesignOptions {
   double clearance_spacing_m = 0.003;  ///< surface sampling for the clearance check (m, > 0)
   bool skeletal_line = true;           ///< extract (and report) the skeletal line
   bool fabrication = true;             ///< skin pieces and molds
+  /// Flat soles cut and refined where a mesh body's foot has too little flat region for its
+  /// sole patches (design/flat_soles.h); off: the soles are what the remeshed body gives.
+  bool cut_soles = true;
+  FlatSoleOptions soles;
   LinkPartOptions parts;
   BracingOptions bracing;
   GlueOptions glue;
@@ -73,6 +78,7 @@ struct DesignedRobot {
   GlueVertices glue;
   VecXi skinning;  ///< #shell.tets.V: the link each skin vertex follows
   std::vector<SolePatch> soles;
+  FlatSoleReport flat_soles;        ///< the soles cut and refined (mesh bodies), per foot
   std::vector<DesignedLink> links;  ///< #robot.links
   double skeleton_mass_kg = 0;      ///< printed parts + servos + bracing + screws
   double skin_mass_kg = 0;          ///< shell volume x rubber density

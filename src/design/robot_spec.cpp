@@ -99,6 +99,44 @@ std::vector<Vec3> legDirections(const ConfigSection& sk, const std::string& key,
   return out;
 }
 
+/// Rounds the placed body's coordinates (m) to 2^-30 m (0.93 nm): the same body given in
+/// another unit or orientation then has bit-identical coordinates (the differences are
+/// rounding, 1e-16 m), so that the stages after it (skeletal line, remeshing) see one body.
+void snapToNanometres(TriMesh& m) {
+  for (int v = 0; v < m.numVertices(); ++v)
+    for (int k = 0; k < 3; ++k) m.V(v, k) = std::ldexp(std::round(std::ldexp(m.V(v, k), 30)), -30);
+}
+
+/// Throws Error(kBadInput): the legs of the body are too thin for the robot's servo at the
+/// stated size (which leg and joint, the body depth there and the depth needed, and about how
+/// much bigger the robot would have to be).
+[[noreturn]] void refuseThinLegs(const RobotSpec& r, const EmbeddedSkeleton& emb,
+                                 const TriMesh& body) {
+  const double length = body.V.col(0).maxCoeff() - body.V.col(0).minCoeff();
+  std::string list;
+  double factor = 1;
+  for (const auto& m : emb.servo_misfits) {
+    char b[200];
+    std::snprintf(b, sizeof b, "%s%s %s: %.1f mm of body depth, the servo needs %.1f mm",
+                  list.empty() ? "" : "; ", m.leg.c_str(), m.joint.c_str(),
+                  1e3 * std::max(0.0, m.room_m), 1e3 * m.need_m);
+    list += b;
+    factor = std::max(factor, m.room_m > 0 ? m.need_m / m.room_m : 10.0);
+  }
+  char b[320];
+  std::snprintf(b, sizeof b,
+                "robot '%s': the legs are too thin for the %s servo (%.1f x %.1f x %.1f mm) at a "
+                "body length of %.3g m; no point of these leg joints leaves room for it (skin "
+                "and clearance taken off): ",
+                r.name.c_str(), r.motor.model.c_str(), 1e3 * r.motor.size_m.x(),
+                1e3 * r.motor.size_m.y(), 1e3 * r.motor.size_m.z(), length);
+  std::string msg = b + list;
+  std::snprintf(b, sizeof b,
+                ". A body about %.1f times as large ([body] length_m or scale), thicker legs, "
+                "or [skeleton.embed_options] refuse_thin_legs = false (embed anyway) would do",
+                factor);
+  throwBadInput(msg + b);
+}
 
 /// Reads the body mesh through the intake (repairs what it can, explains what it cannot)
 /// and brings it into the world frame in metres. With up_axis/forward_axis given the mesh
@@ -127,6 +165,7 @@ TriMesh placeBodyMesh(BodySpec& body) {
     identity.up_axis = "+z";
     identity.forward_axis = "+x";
     TriMesh w = mesh::toWorldFrame(m, identity);
+    snapToNanometres(w);
     const double ext = m.V.col(0).maxCoeff() - m.V.col(0).minCoeff();
     if (body.length_m) body.scale = *body.length_m / ext;
     body.offset_m = w.V.row(0).transpose() - body.scale * m.V.row(0).transpose();
@@ -142,6 +181,7 @@ TriMesh placeBodyMesh(BodySpec& body) {
     body.scale = *body.length_m / ext;
   }
   m.V *= body.scale;
+  snapToNanometres(m);
   body.offset_m = Vec3::Zero();
   std::snprintf(buf, sizeof buf, "as stored (its own axes are the robot's), %.6g m per mesh unit",
                 body.scale);
@@ -302,9 +342,11 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
       eo.max_leg_link_widths_m = legNumbers(sk, "leg_link_widths_m", 0.002, 1.0, tpl);
     if (e.has("front_left_hip_m")) eo.front_left_hip_W = e.vec3("front_left_hip_m", -10, 10);
     if (e.has("rear_left_hip_m")) eo.rear_left_hip_W = e.vec3("rear_left_hip_m", -10, 10);
+    const bool refuse_thin_legs = e.boolean("refuse_thin_legs", true);
     e.finish();
     const SkeletalLine line = extractSkeletalLine(*placed, lo);
     emb = embedTemplate(tpl, *placed, line, eo);
+    if (refuse_thin_legs && !emb->servo_misfits.empty()) refuseThinLegs(r, *emb, *placed);
     // The skeleton's torso centre is at x = y = 0: move the body under it.
     const Vec3 shift(-emb->p_WTorso.x(), -emb->p_WTorso.y(), 0.0);
     placed->V.rowwise() += shift.transpose();

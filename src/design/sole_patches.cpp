@@ -40,6 +40,13 @@ std::vector<SolePatch> findSolePatches(const TriMesh& outer, const RobotSpec& ro
     if (best <= opt.max_foot_distance_m) sole[arg].push_back(v);
   }
 
+  std::vector<double> vertex_area(static_cast<size_t>(outer.numVertices()), 0.0);
+  for (int f = 0; f < outer.numFaces(); ++f) {
+    const Vec3 a = outer.V.row(outer.F(f, 0)), b = outer.V.row(outer.F(f, 1)),
+               c = outer.V.row(outer.F(f, 2));
+    for (int k = 0; k < 3; ++k)
+      vertex_area[static_cast<size_t>(outer.F(f, k))] += (b - a).cross(c - a).norm() / 6.0;
+  }
   std::vector<SolePatch> out;
   for (size_t k = 0; k < feet.size(); ++k) {
     const SkeletonLink& foot = robot.links[static_cast<size_t>(feet[k])];
@@ -73,7 +80,10 @@ std::vector<SolePatch> findSolePatches(const TriMesh& outer, const RobotSpec& ro
         throwBadInput("findSolePatches: patch " + std::to_string(p.patch) + " of foot '" +
                       foot.name + "' of robot '" + robot.name + "' is empty (" +
                       std::to_string(s.size()) + " sole vertices; a finer mesh is needed)");
-      for (int v : p.vertices) p.p_WC += outer.V.row(v).transpose();
+      for (int v : p.vertices) {
+        p.p_WC += outer.V.row(v).transpose();
+        p.area_m2 += vertex_area[static_cast<size_t>(v)];
+      }
       p.p_WC /= static_cast<double>(p.vertices.size());
       out.push_back(std::move(p));
     }

@@ -29,6 +29,8 @@ struct SolePatch {
   int patch = 0;
   std::vector<int> vertices;  ///< outer-surface vertex indices (rows of outer.V), ascending
   Vec3 p_WC = Vec3::Zero();   ///< centroid of the patch's vertices (m, world, rest)
+  /// Area of the patch (m^2): a third of each outer-surface face at each patch vertex.
+  double area_m2 = 0;
 };
 
 /// Groups the sole vertices of `outer` (the body / skin outer surface at rest, m, world)

@@ -342,6 +342,11 @@ EmbeddedSkeleton embedTemplate(const SkeletonTemplate& tpl, const TriMesh& body,
   out.rear = embedLeg(2, "rear");
   for (int q = 0; q < 4; ++q)
     for (const FitMove& m : fit_moves[static_cast<size_t>(q)])
+      if (!m.fits)
+        out.servo_misfits.push_back({kLegNames[static_cast<size_t>(q)], tpl.leg[m.joint].joint,
+                                     m.room_m, opt.servo_fit_radius_m});
+  for (int q = 0; q < 4; ++q)
+    for (const FitMove& m : fit_moves[static_cast<size_t>(q)])
       out.notes.push_back(
           std::string(kLegNames[static_cast<size_t>(q)]) + " " + tpl.leg[m.joint].joint +
           ": moved " + fmtMm(m.moved_m) + " up the limb " +

@@ -62,6 +62,14 @@ struct EmbeddedSkeleton {
   std::optional<EmbeddedChain> tail, neck;
   /// Links whose width the body limits below min_width_m (clamped), and similar findings.
   std::vector<std::string> notes;
+  /// Leg joints whose servo fits nowhere below the joint above them (the leg is too thin for
+  /// the servo at this size): leg ("front_left"), template joint ("knee"), the body depth
+  /// left there and the depth the servo needs (m, both less skin and clearance).
+  struct ServoMisfit {
+    std::string leg, joint;
+    double room_m = 0, need_m = 0;
+  };
+  std::vector<ServoMisfit> servo_misfits;
   double embedding_s = 0;  ///< seconds spent
 };
 

@@ -92,10 +92,20 @@ void SoupStages::normalize() {
     if (used[v]) lo = lo.cwiseMin(s_.V[v]), hi = hi.cwiseMax(s_.V[v]);
   centre_ = 0.5 * (lo + hi);
   scale_ = (hi - lo).norm();
+  // Snapped so that the same body in another unit gives the same numbers: the repairs that
+  // build new geometry (CGAL's self-intersection removal) are not stable under rounding.
   auto snap = [](double x) { return std::ldexp(std::round(std::ldexp(x, 36)), -36); };
+  original_.clear();
   for (Vec3& p : s_.V) {
     const Vec3 q = (p - centre_) / scale_;
-    p = Vec3(snap(q.x()), snap(q.y()), snap(q.z()));
+    const Vec3 sn(snap(q.x()), snap(q.y()), snap(q.z()));
+    // Each snapped position remembers its input point (the lexicographically least one when
+    // several snap together), so that vertices the repairs keep come back exactly.
+    auto [it, inserted] = original_.emplace(std::array<double, 3>{sn.x(), sn.y(), sn.z()}, p);
+    if (!inserted && std::lexicographical_compare(p.data(), p.data() + 3, it->second.data(),
+                                                  it->second.data() + 3))
+      it->second = p;
+    p = sn;
   }
   lo = Vec3::Constant(INFINITY), hi = -lo;
   for (size_t v = 0; v < s_.V.size(); ++v)

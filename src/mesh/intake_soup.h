@@ -3,6 +3,7 @@
 /// before and after CGAL sees it, without CGAL headers. Not a public interface.
 #include <array>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -45,16 +46,20 @@ class SoupStages {
   /// Sets diag_ (bounding-box diagonal of the points P); fails on a flat or thin input.
   void checkThickness(const std::vector<Vec3>& P);
   /// Moves the soup into the intake's own frame: centred on its bounding box, divided by
-  /// diag_ (so every later stage, CGAL's included, sees the same numbers in any unit) and
-  /// snapped to a grid of 2^-36 of the diagonal (so metres, millimetres and inches of one
-  /// body give bit-identical soups). Sets diag_ to the normalized diagonal.
+  /// diag_ and snapped to a grid of 2^-36 of the diagonal, so that every later stage, CGAL's
+  /// included, sees the same numbers whatever the unit. Sets diag_ to the normalized diagonal.
+  /// toInput gives kept input vertices back exactly (original_).
   void normalize();
   /// Renumbers the soup canonically: vertices sorted by position, each face rotated to start
   /// at its lowest vertex, faces sorted. Makes every later stage independent of the order
   /// of the input's vertices and faces. Records the input index of each vertex the first time.
   void canonicalize();
-  /// A point of the normalized soup in the input's unit and frame (for messages and output).
-  [[nodiscard]] Vec3 toInput(const Vec3& p) const { return centre_ + scale_ * p; }
+  /// A point of the normalized soup in the input's unit and frame (for messages and output):
+  /// the input point itself where p is a snapped input vertex.
+  [[nodiscard]] Vec3 toInput(const Vec3& p) const {
+    auto it = original_.find({p.x(), p.y(), p.z()});
+    return it != original_.end() ? it->second : Vec3(centre_ + scale_ * p);
+  }
   /// A length of the normalized soup in the input's unit.
   [[nodiscard]] double inputLength(double x) const { return scale_ * x; }
   /// The input index of soup vertex v (v itself when it has none, e.g. a split copy).
@@ -82,6 +87,7 @@ class SoupStages {
   Vec3 centre_ = Vec3::Zero();  ///< bbox centre of the input (input unit)
   double scale_ = 1;            ///< input units per normalized unit (the input's diagonal)
   std::vector<int> input_index_;  ///< soup vertex -> input vertex, set by canonicalize
+  std::map<std::array<double, 3>, Vec3> original_;  ///< snapped position -> input point
 };
 
 }  // namespace skinbot::mesh::intake

@@ -10,6 +10,7 @@
 //                            pulled a little into their own fan so they no longer touch
 //   2b. normalize, canonicalize  centre and divide by D, snap to 2^-36 D, sort vertices and
 //                            faces: units and element order do not reach the later stages
+//                            (kept input vertices come back exactly at the end)
 //   7. orientSoup            CGAL orient_polygon_soup, then outward by signed volume
 //                            (then canonicalize again: flipped faces do not either)
 //   8. (CGAL Surface_mesh)   degenerate faces, stitching, small holes filled

@@ -66,6 +66,25 @@ json designSummary(const design::DesignedRobot& d) {
     glue_per_link[r.links[i].name] = d.glue.count_per_link[i];
   j["glue_vertices_per_link"] = glue_per_link;
   j["sole_patches"] = static_cast<int>(d.soles.size());
+  json soles = json::object(), patches = json::array(), cut = json::array();
+  double sole_area = 0;
+  for (const auto& p : d.soles) {
+    sole_area += p.area_m2;
+    patches.push_back({{"leg", p.leg},
+                       {"patch", p.patch},
+                       {"vertices", static_cast<int>(p.vertices.size())},
+                       {"area_m2", rnd(p.area_m2, 6)}});
+  }
+  for (const auto& f : d.flat_soles.feet)
+    cut.push_back({{"foot", f.foot},
+                   {"cut_depth_m", rnd(f.cut_depth_m, 4)},
+                   {"refinements", f.refinements},
+                   {"sole_vertices", f.sole_vertices},
+                   {"sole_area_m2", rnd(f.sole_area_m2, 6)}});
+  soles["area_m2"] = rnd(sole_area, 6);
+  soles["patches"] = patches;
+  soles["feet"] = cut;
+  j["soles"] = soles;
   j["weight_kg"] = rnd(d.weight_kg, 4);
   j["skin_mass_kg"] = rnd(d.skin_mass_kg, 4);
   j["skin_mass_method"] = "tetrahedral shell volume x rubber density";

@@ -10,6 +10,8 @@
 
 #include "core/error.h"
 #include "design/body_shape.h"
+#include "design/design_invariance.h"
+#include "design/made_quadruped.h"
 #include "io/mesh_io.h"
 #include "mesh/mesh_check.h"
 
@@ -161,6 +163,32 @@ TEST(RobotSpec, BadValuesNameTheKey) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("skin.poisson_ratio"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("expected a number"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+// Issue 14 item 3: a body whose legs are too thin for the servo at the stated size is refused,
+// naming the legs and joints and the depth there against what the servo needs.
+TEST(RobotSpec, RefusesLegsTooThinForTheServo) {
+  const fs::path dir = fs::temp_directory_path() / "skinbot_thin_legs";
+  fs::create_directories(dir);
+  invariance::writeText(dir / "body.obj",
+                        invariance::exactObj(invariance::quadruped(0.014, 0.012, 0.2)));
+  invariance::BodyKeys keys;
+  keys.length_m = 1.0;
+  keys.up_axis = "+z";
+  keys.forward_axis = "+x";
+  const fs::path toml = invariance::writeRobotCopy(
+      fs::path(SKINBOT_SOURCE_DIR) / "robots/cow/robot.toml", dir, "body.obj", keys);
+  try {
+    design::loadRobot(toml);
+    ADD_FAILURE() << "a quadruped with 12-14 mm legs loaded with MG995R servos";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(e.kind(), ErrorKind::kBadInput);
+    EXPECT_NE(m.find("too thin for the MG995R servo"), std::string::npos) << m;
+    EXPECT_NE(m.find("front_left knee"), std::string::npos) << m;
+    EXPECT_NE(m.find("times as large"), std::string::npos) << m;
   }
   fs::remove_all(dir);
 }

@@ -23,14 +23,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const design::RobotSpec& beetle() {
+const design::RobotSpec& urdfBeetle() {
   static const design::RobotSpec r =
       design::loadRobot(SKINBOT_SOURCE_DIR "/robots/beetle/robot.toml", false);
   return r;
 }
 
 const std::vector<design::LinkPart>& beetleParts() {
-  static const std::vector<design::LinkPart> parts = design::buildLinkParts(beetle());
+  static const std::vector<design::LinkPart> parts = design::buildLinkParts(urdfBeetle());
   return parts;
 }
 
@@ -61,8 +61,8 @@ bool insideBox(const io::UrdfBox& b, const Vec3& p_L, double tol) {
 
 TEST(DesignUrdf, CollisionBoxesBoundEveryVisualMesh) {
   std::vector<design::UrdfMeshFile> files;
-  const io::UrdfGeometry g = design::urdfGeometry(beetle(), beetleParts(), {}, "meshes", &files);
-  ASSERT_EQ(g.visuals.size(), beetle().links.size());
+  const io::UrdfGeometry g = design::urdfGeometry(urdfBeetle(), beetleParts(), {}, "meshes", &files);
+  ASSERT_EQ(g.visuals.size(), urdfBeetle().links.size());
   int servos = 0;
   for (const auto& f : files) {
     servos += f.relative_path.find("servo_") != std::string::npos;
@@ -75,13 +75,13 @@ TEST(DesignUrdf, CollisionBoxesBoundEveryVisualMesh) {
     }
     EXPECT_EQ(outside, 0) << f.relative_path << ": vertices outside every collision box";
   }
-  EXPECT_EQ(servos, beetle().numMotorJoints());  // one servo mesh per driven joint
+  EXPECT_EQ(servos, urdfBeetle().numMotorJoints());  // one servo mesh per driven joint
 }
 
 TEST(DesignUrdf, CheckUrdfAcceptsItAndMujocoLoadsTheGeometry) {
   const fs::path dir = freshDir("beetle");
   const fs::path urdf = dir / "beetle.urdf";
-  design::writeRobotUrdf(beetle(), beetleParts(), {}, urdf);
+  design::writeRobotUrdf(urdfBeetle(), beetleParts(), {}, urdf);
   int code = 0;
   const std::string out = shell(std::string(SKINBOT_CHECK_URDF) + " " + urdf.string(), &code);
   EXPECT_EQ(code, 0) << out;
@@ -92,8 +92,8 @@ TEST(DesignUrdf, CheckUrdfAcceptsItAndMujocoLoadsTheGeometry) {
       mj_loadXML(urdf.c_str(), nullptr, err, sizeof(err)), mj_deleteModel);
   ASSERT_NE(m, nullptr) << "MuJoCo rejected " << urdf << ": " << err;
   std::vector<design::UrdfMeshFile> files;
-  const io::UrdfGeometry g = design::urdfGeometry(beetle(), beetleParts(), {}, "meshes", &files);
-  const auto model = design::toMultibodyModel(beetle());
+  const io::UrdfGeometry g = design::urdfGeometry(urdfBeetle(), beetleParts(), {}, "meshes", &files);
+  const auto model = design::toMultibodyModel(urdfBeetle());
   double mass = 0;
   for (const auto& l : model.links) mass += l.mass_kg;
   double mj_mass = 0;
@@ -102,8 +102,8 @@ TEST(DesignUrdf, CheckUrdfAcceptsItAndMujocoLoadsTheGeometry) {
   std::printf("[urdf] beetle in MuJoCo: %d bodies, %d geoms, %d meshes, mass %.4f kg\n", m->nbody,
               m->ngeom, m->nmesh, mj_mass);
 
-  for (size_t k = 0; k < beetle().links.size(); ++k) {
-    const std::string& name = beetle().links[k].name;
+  for (size_t k = 0; k < urdfBeetle().links.size(); ++k) {
+    const std::string& name = urdfBeetle().links[k].name;
     const int body = mj_name2id(m.get(), mjOBJ_BODY, name.c_str());
     ASSERT_GE(body, 0) << name;
     int meshes = 0, boxes = 0;
@@ -122,7 +122,7 @@ TEST(DesignUrdf, CheckUrdfAcceptsItAndMujocoLoadsTheGeometry) {
   int checked = 0;
   for (const auto& f : files) {
     const int body =
-        mj_name2id(m.get(), mjOBJ_BODY, beetle().links[static_cast<size_t>(f.link)].name.c_str());
+        mj_name2id(m.get(), mjOBJ_BODY, urdfBeetle().links[static_cast<size_t>(f.link)].name.c_str());
     const std::string stem = fs::path(f.relative_path).stem().string();
     const int mesh = mj_name2id(m.get(), mjOBJ_MESH, stem.c_str());
     ASSERT_GE(mesh, 0) << stem;
@@ -155,7 +155,7 @@ TEST(DesignUrdf, CheckUrdfAcceptsItAndMujocoLoadsTheGeometry) {
 TEST(DesignUrdf, PartsOutOfLinkOrderAreRejected) {
   std::vector<design::LinkPart> parts = beetleParts();
   std::swap(parts[1], parts[2]);
-  EXPECT_THROW(design::urdfGeometry(beetle(), parts, {}, "meshes", nullptr), Error);
+  EXPECT_THROW(design::urdfGeometry(urdfBeetle(), parts, {}, "meshes", nullptr), Error);
   parts.pop_back();
-  EXPECT_THROW(design::urdfGeometry(beetle(), parts, {}, "meshes", nullptr), Error);
+  EXPECT_THROW(design::urdfGeometry(urdfBeetle(), parts, {}, "meshes", nullptr), Error);
 }

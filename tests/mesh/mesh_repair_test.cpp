@@ -12,9 +12,12 @@
 
 #include "core/error.h"
 #include "io/mesh_io.h"
+#include "mesh/mesh_distance.h"
+#include "support/mesh_transforms.h"
 
 using namespace skinbot;
 using mesh::IntakeOptions;
+namespace fs = std::filesystem;
 namespace names = mesh::repair_names;
 
 namespace {
@@ -332,4 +335,103 @@ TEST(MeshRepair, BeetleBodyPassesUnchanged) {
   std::printf("beetle intake %.3f s (%d faces): %s\n", rep.seconds, nf,
               ::testing::PrintToString(rep.lines()).c_str());
   expectWatertight(body);
+}
+
+// ---- invariance (issue 14): the same body given another way gives the same intake ----
+
+namespace {
+
+/// Intake of `m` (a copy); returns the repaired mesh and fills `rep`.
+TriMesh intakeCopy(TriMesh m, mesh::IntakeReport* rep = nullptr) {
+  const auto r = mesh::intakeMesh(m, IntakeOptions{}, "transformed cow");
+  if (rep) *rep = r;
+  return m;
+}
+
+/// Largest distance from a vertex of `a` to the surface `b`, over the bbox diagonal of a.
+double vertexMismatch(const TriMesh& a, const TriMesh& b) {
+  const double d = (a.V.colwise().maxCoeff() - a.V.colwise().minCoeff()).norm();
+  const mesh::MeshDistance db(b);
+  double worst = 0;
+  for (int i = 0; i < a.numVertices(); ++i)
+    worst = std::max(worst, db.distance(a.V.row(i).transpose()));
+  return worst / d;
+}
+
+}  // namespace
+
+TEST(MeshRepair, CowIntakeIgnoresUnitOrderOrientationAndDuplicates) {
+  const TriMesh cow = io::readMesh(repairCowPath());
+  const TriMesh ref = intakeCopy(cow);
+  struct Case {
+    const char* what;
+    TriMesh mesh;
+    double scale;  // file units per reference unit
+  };
+  const Case cases[] = {
+      {"millimetres", invariance::scaled(cow, 1000.0), 1000.0},
+      {"inches", invariance::scaled(cow, 1.0 / 0.0254), 1.0 / 0.0254},
+      {"all faces flipped", invariance::flipped(cow), 1.0},
+      {"vertices and faces shuffled", invariance::shuffled(cow), 1.0},
+      {"exact duplicate vertices", invariance::withDuplicateVertices(cow), 1.0},
+      {"all of them",
+       invariance::withDuplicateVertices(
+           invariance::shuffled(invariance::flipped(invariance::scaled(cow, 1000.0)))),
+       1000.0},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    mesh::IntakeReport rep;
+    TriMesh out = intakeCopy(c.mesh, &rep);
+    // The same surface, vertex for vertex and face for face, in the file's unit.
+    ASSERT_EQ(out.numVertices(), ref.numVertices());
+    ASSERT_EQ(out.F, ref.F);
+    out.V /= c.scale;
+    EXPECT_LE((out.V - ref.V).cwiseAbs().maxCoeff(), 1e-11);  // ~1e-12 of the diagonal
+    EXPECT_EQ(rep.count(names::kSelfIntersections), 83);
+    expectWatertight(out);
+  }
+}
+
+TEST(MeshRepair, CowWithThreeFacesMissingIsFilledAndRepaired) {
+  const TriMesh cow = io::readMesh(repairCowPath());
+  const TriMesh ref = intakeCopy(cow);
+  mesh::IntakeReport rep;
+  const TriMesh out = intakeCopy(invariance::withoutFaces(cow, 3), &rep);
+  // Three holes far apart, each filled; then the tail's self-intersections are repaired as
+  // on the closed cow (they were refused on the open mesh before the holes were filled first).
+  EXPECT_EQ(rep.count(names::kFilledHoles), 3);
+  EXPECT_GE(rep.count(names::kHoleFaces), 3);
+  EXPECT_EQ(rep.count(names::kSelfIntersections), 83);
+  expectWatertight(out);
+  std::printf("cow with 3 holes against the closed cow: %.2e / %.2e of the diagonal\n",
+              vertexMismatch(out, ref), vertexMismatch(ref, out));
+  EXPECT_LE(vertexMismatch(out, ref), 1e-3);
+  EXPECT_LE(vertexMismatch(ref, out), 1e-3);
+}
+
+TEST(MeshRepair, CowAsStlAndPlyGivesTheSameIntake) {
+  const TriMesh cow = io::readMesh(repairCowPath());
+  const fs::path dir = fs::temp_directory_path() / "skinbot_intake_formats";
+  fs::create_directories(dir);
+  invariance::writeText(dir / "cow.stl", io::meshToBinaryStl(cow));
+  invariance::writeText(dir / "cow_ascii.stl", invariance::asciiStl(cow));
+  invariance::writeText(dir / "cow.ply", invariance::asciiPly(cow));
+  const TriMesh bin = intakeCopy(io::readMesh(dir / "cow.stl"));
+  for (const char* f : {"cow_ascii.stl", "cow.ply"}) {
+    SCOPED_TRACE(f);
+    const TriMesh other = intakeCopy(io::readMesh(dir / f));
+    EXPECT_EQ(other.F, bin.F);
+    EXPECT_EQ(other.V, bin.V);
+  }
+  // Against the OBJ (double coordinates): the float rounding of STL moves nothing visibly.
+  const TriMesh ref = intakeCopy(cow);
+  // Every point of the OBJ's result lies on the STL's. Not the other way round: with the
+  // float coordinates the self-intersection repair cuts the tail (which pierces the rump) at
+  // another place and a stub of it stays on the body (2.3 % of the diagonal out; issue 14,
+  // open). The comparison is of surfaces, not vertices: the repaired region is remeshed.
+  std::printf("cow STL against OBJ: %.2e / %.2e of the diagonal\n", vertexMismatch(bin, ref),
+              vertexMismatch(ref, bin));
+  EXPECT_LE(vertexMismatch(ref, bin), 1e-6);
+  fs::remove_all(dir);
 }

@@ -97,7 +97,8 @@ inline TriMesh withoutFaces(const TriMesh& m, int count = 3) {
 
 // ---- files ----
 
-/// The mesh as ASCII STL (float precision, as STL stores it).
+/// The mesh as ASCII STL: the float coordinates a binary STL stores, each printed exactly
+/// (17 digits), so that both files hold the same numbers.
 inline std::string asciiStl(const TriMesh& m) {
   std::string s = "solid invariance\n";
   char b[160];
@@ -105,7 +106,8 @@ inline std::string asciiStl(const TriMesh& m) {
     s += " facet normal 0 0 0\n  outer loop\n";
     for (int k = 0; k < 3; ++k) {
       const auto p = m.V.row(m.F(f, k)).cast<float>();
-      std::snprintf(b, sizeof b, "   vertex %.9g %.9g %.9g\n", p(0), p(1), p(2));
+      std::snprintf(b, sizeof b, "   vertex %.17g %.17g %.17g\n", double(p(0)), double(p(1)),
+                    double(p(2)));
       s += b;
     }
     s += "  endloop\n endfacet\n";
@@ -113,7 +115,7 @@ inline std::string asciiStl(const TriMesh& m) {
   return s + "endsolid invariance\n";
 }
 
-/// The mesh as ASCII PLY with float coordinates (the same numbers as its STL).
+/// The mesh as ASCII PLY with float coordinates printed exactly (the numbers of its STL).
 inline std::string asciiPly(const TriMesh& m) {
   std::string s = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(m.numVertices()) +
                   "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
@@ -121,7 +123,7 @@ inline std::string asciiPly(const TriMesh& m) {
   char b[160];
   for (int v = 0; v < m.numVertices(); ++v) {
     const auto p = m.V.row(v).cast<float>();
-    std::snprintf(b, sizeof b, "%.9g %.9g %.9g\n", p(0), p(1), p(2));
+    std::snprintf(b, sizeof b, "%.17g %.17g %.17g\n", double(p(0)), double(p(1)), double(p(2)));
     s += b;
   }
   for (int f = 0; f < m.numFaces(); ++f) {

@@ -1,0 +1,104 @@
+// Issue 14, the full metamorphic set (label heavy): the cow and each built-in body (through a
+// mesh-only copy of its robot file: body.obj without shape.toml) designed at 3,000 skin
+// vertices without fabrication, once as given and once per transform; every transform must give
+// the same design within the issue's tolerances (design_invariance.h).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+
+#include "design/design_invariance.h"
+#include "io/mesh_io.h"
+
+namespace design_invariance_heavy_test {
+
+using namespace skinbot;
+using namespace invariance;
+
+struct Body {
+  std::string name;
+  fs::path robot_toml, mesh;
+  BodyKeys keys;  ///< how the reference states its body
+};
+
+Body body(const std::string& name) {
+  const fs::path dir = fs::path(SKINBOT_SOURCE_DIR) / "robots" / name;
+  if (name == "cow") {
+    BodyKeys k;
+    k.length_m = 1.0;
+    k.up_axis = "+y";
+    k.forward_axis = "+x";
+    return {name, dir / "robot.toml", dir / "cow.obj", k};
+  }
+  BodyKeys k;  // built-in bodies are stored in metres, +z up, +x forward
+  k.scale = 1.0;
+  k.up_axis = "+z";
+  k.forward_axis = "+x";
+  return {name, dir / "robot.toml", dir / "body.obj", k};
+}
+
+/// Designs the robot copy in dir with `mesh_text` as file `file` and `keys`.
+design::DesignedRobot designCopy(const Body& b, const std::string& tag, const std::string& file,
+                                 const std::string& mesh_text, const BodyKeys& keys) {
+  const fs::path dir = fs::temp_directory_path() / ("skinbot_invariance_" + b.name + "_" + tag);
+  fs::create_directories(dir);
+  writeText(dir / file, mesh_text);
+  design::DesignOptions o = testOptions(3000);
+  o.skeletal_line = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto d = design::designRobot(design::loadRobot(writeRobotCopy(b.robot_toml, dir, file, keys)), o);
+  std::printf("%s %s: designed in %.1f s\n", b.name.c_str(), tag.c_str(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  fs::remove_all(dir);
+  return d;
+}
+
+class DesignInvarianceHeavy : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(DesignInvarianceHeavy, EveryTransformGivesTheSameDesign) {
+  const Body b = body(GetParam());
+  const TriMesh m = io::readMesh(b.mesh);
+  const design::DesignedRobot ref = designCopy(b, "ref", "body.obj", exactObj(m), b.keys);
+
+  auto unit = [&](double file_per_ref) {
+    BodyKeys k = b.keys;
+    if (k.length_m <= 0) k.scale = b.keys.scale / file_per_ref;
+    return k;
+  };
+  BodyKeys turned = b.keys;
+  turned.up_axis = rotatedAxis(b.keys.up_axis);
+  turned.forward_axis = rotatedAxis(b.keys.forward_axis);
+
+  expectSameDesign(ref, designCopy(b, "mm", "body.obj", exactObj(scaled(m, 1000)), unit(1000)),
+                   "millimetres");
+  expectSameDesign(
+      ref, designCopy(b, "in", "body.obj", exactObj(scaled(m, 1 / 0.0254)), unit(1 / 0.0254)),
+      "inches");
+  expectSameDesign(ref, designCopy(b, "flip", "body.obj", exactObj(flipped(m)), b.keys), "flipped");
+  expectSameDesign(ref, designCopy(b, "shuffle", "body.obj", exactObj(shuffled(m)), b.keys),
+                   "vertex and face order");
+  expectSameDesign(ref, designCopy(b, "rot", "body.obj", exactObj(rotated(m)), turned),
+                   "rotated, axes stated");
+  expectSameDesign(ref,
+                   designCopy(b, "dup", "body.obj", exactObj(withDuplicateVertices(m)), b.keys),
+                   "exact duplicate vertices");
+  const design::DesignedRobot holes =
+      designCopy(b, "holes", "body.obj", exactObj(withoutFaces(m, 3)), b.keys);
+  ASSERT_TRUE(holes.robot.body.intake.has_value());
+  EXPECT_EQ(holes.robot.body.intake->count(mesh::repair_names::kFilledHoles), 3);
+  expectSameDesign(ref, holes, "three faces removed");
+  const design::DesignedRobot stl =
+      designCopy(b, "stl", "body.stl", io::meshToBinaryStl(m), b.keys);
+  expectSameDesign(ref, stl, "binary STL");
+  expectSameDesign(stl, designCopy(b, "astl", "body.stl", asciiStl(m), b.keys), "ASCII STL");
+  expectSameDesign(stl, designCopy(b, "ply", "body.ply", asciiPly(m), b.keys), "PLY");
+}
+
+INSTANTIATE_TEST_SUITE_P(Bodies, DesignInvarianceHeavy,
+                         ::testing::Values("cow", "beetle", "lizard", "monster"));
+
+}  // namespace design_invariance_heavy_test
