@@ -36,8 +36,7 @@ Progress::~Progress() { done(); }
 
 double Progress::etaSeconds() const {
   if (total_ == 0 || done_count_ == 0) return -1;
-  const double t =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   return t / done_count_ * (total_ - done_count_);
 }
 
@@ -56,13 +55,12 @@ void Progress::step(int count) {
 void Progress::done() {
   if (finished_) return;
   finished_ = true;
-  const double t =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   if (terminal_) std::fprintf(stderr, "\r\033[K");  // clear the progress line
   char rate[48] = "";
   if (t > 0 && done_count_ > 0) std::snprintf(rate, sizeof rate, " (%.3g/s)", done_count_ / t);
-  log::info(label_ + ": " + std::to_string(done_count_) + " of " + std::to_string(total_) +
-            " in " + formatDuration(t) + rate);
+  log::info(label_ + ": " + std::to_string(done_count_) + " of " + std::to_string(total_) + " in " +
+            formatDuration(t) + rate);
 }
 
 }  // namespace skinbot

@@ -198,21 +198,39 @@ FlatSoleReport makeFlatSoles(TriMesh& m, const RobotSpec& robot, const FlatSoleO
     if (region.empty()) continue;
     f.lowest_z_m = m.V(region[0], 2);
     for (int v : region) f.lowest_z_m = std::min(f.lowest_z_m, m.V(v, 2));
-    if (f.lowest_z_m >= h) continue;  // does not reach the ground
+    // Remeshing and smoothing lift a round foot's bottom by a few mm: a foot whose lowest
+    // point is within max_depth_m of the ground is cut; one higher does not reach it.
+    if (f.lowest_z_m >= o.max_depth_m) continue;
     reaches[k] = 1;
     const std::vector<int> sole = soleOf(k);
-    if (rmsRadius(m, sole) >= o.min_sole_radius_m && enoughPatches(sole)) continue;
+    if (f.lowest_z_m < h && rmsRadius(m, sole) >= o.min_sole_radius_m && enoughPatches(sole))
+      continue;
+    // Deeper until the faces wholly under the plane cover a disc of min_sole_radius_m
+    // (projected on the ground): a few scattered low vertices are no sole.
     std::vector<int> under;
+    std::vector<char> is_under(static_cast<size_t>(m.numVertices()), 0);
+    const double want = 3.14159265358979 * o.min_sole_radius_m * o.min_sole_radius_m;
     for (double d = o.depth_step_m;; d += o.depth_step_m) {
       d = std::min(d, o.max_depth_m);
       under.clear();
+      std::fill(is_under.begin(), is_under.end(), 0);
       for (int v : region)
-        if (m.V(v, 2) < f.lowest_z_m + d) under.push_back(v);
+        if (m.V(v, 2) < f.lowest_z_m + d) under.push_back(v), is_under[static_cast<size_t>(v)] = 1;
+      double area = 0;
+      for (int t = 0; t < m.numFaces(); ++t) {
+        const int a = m.F(t, 0), b = m.F(t, 1), c = m.F(t, 2);
+        if (!is_under[static_cast<size_t>(a)] || !is_under[static_cast<size_t>(b)] ||
+            !is_under[static_cast<size_t>(c)])
+          continue;
+        area += 0.5 * std::abs((m.V(b, 0) - m.V(a, 0)) * (m.V(c, 1) - m.V(a, 1)) -
+                               (m.V(c, 0) - m.V(a, 0)) * (m.V(b, 1) - m.V(a, 1)));
+      }
       f.cut_depth_m = d;
-      if (rmsRadius(m, under) >= o.min_sole_radius_m || d >= o.max_depth_m) break;
+      if (area >= want || d >= o.max_depth_m) break;
     }
     for (int v : under)
       if (m.V(v, 2) > 0) m.V(v, 2) = 0, ++f.pressed_vertices;
+    if (f.pressed_vertices == 0) f.cut_depth_m = 0;  // wide enough already: only refined
   }
   // 2. Refinement of the flat soles that are still short of vertices for their patches.
   for (int round = 0; round < o.max_refinements; ++round) {
@@ -221,13 +239,14 @@ FlatSoleReport makeFlatSoles(TriMesh& m, const RobotSpec& robot, const FlatSoleO
     for (int v = 0; v < m.numVertices(); ++v) flat[static_cast<size_t>(v)] = m.V(v, 2) < h;
     for (size_t k = 0; k < feet.size(); ++k) {
       if (!reaches[k] || enoughPatches(soleOf(k))) continue;
-      ++rep.feet[k].refinements;
+      const size_t before = red.size();
       for (int f = 0; f < m.numFaces(); ++f) {
         const int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
         if (flat[static_cast<size_t>(a)] && flat[static_cast<size_t>(b)] &&
             flat[static_cast<size_t>(c)] && owner[static_cast<size_t>(a)] == static_cast<int>(k))
           red.push_back(f);
       }
+      if (red.size() > before) ++rep.feet[k].refinements;
     }
     if (red.empty()) break;
     refineFaces(m, red);

@@ -49,8 +49,9 @@ struct FlatSoleReport {
 
 /// Cuts and refines the soles of `surface` (closed outer surface at rest, m, world, the
 /// robot standing on z = 0) in place, foot by foot (feet as findSolePatches finds them).
-/// A foot whose lowest point is above patches.sole_height_m (it does not reach the ground) is
-/// left alone (reported with cut_depth_m = 0 and no sole vertices). Deterministic.
+/// A foot whose lowest point is max_depth_m or more above the ground does not reach it and is
+/// left alone (reported with cut_depth_m = 0 and no sole vertices); one lower (remeshing and
+/// smoothing lift a round bottom by millimetres) is cut and pressed onto z = 0. Deterministic.
 FlatSoleReport makeFlatSoles(TriMesh& surface, const RobotSpec& robot,
                              const FlatSoleOptions& options = {});
 

@@ -180,8 +180,10 @@ TriMesh placeBodyMesh(BodySpec& body) {
     if (ext <= 0) throwBadInput("mesh '" + body.mesh.string() + "' has zero extent along x");
     body.scale = *body.length_m / ext;
   }
-  m.V *= body.scale;
-  snapToNanometres(m);
+  if (body.scale != 1.0) {  // scale 1 is exact: the mesh stays as given
+    m.V *= body.scale;
+    snapToNanometres(m);
+  }
   body.offset_m = Vec3::Zero();
   std::snprintf(buf, sizeof buf, "as stored (its own axes are the robot's), %.6g m per mesh unit",
                 body.scale);

@@ -240,10 +240,10 @@ void SoupStages::checkEdges() {
     }
   if (bad == 0) return;
   const int i = static_cast<int>(first >> 32), j = static_cast<int>(first & 0xffffffffu);
- fail("non-manifold edge between vertices " + std::to_string(inputIndex(i)) + " and " +
+  fail("non-manifold edge between vertices " + std::to_string(inputIndex(i)) + " and " +
        std::to_string(inputIndex(j)) + " at " + fmt(toInput(0.5 * (s_.V[i] + s_.V[j]))) +
-       " shared by " + std::to_string(first_count) +
-       " faces" + (bad > 1 ? " (" + std::to_string(bad) + " such edges in all)" : std::string()) +
+       " shared by " + std::to_string(first_count) + " faces" +
+       (bad > 1 ? " (" + std::to_string(bad) + " such edges in all)" : std::string()) +
        "; an edge must be shared by exactly two faces (is this two bodies touching along an "
        "edge?)");
 }

@@ -84,8 +84,8 @@ class SoupStages {
   IntakeReport report_;
   Soup s_;
   double diag_ = 0;
-  Vec3 centre_ = Vec3::Zero();  ///< bbox centre of the input (input unit)
-  double scale_ = 1;            ///< input units per normalized unit (the input's diagonal)
+  Vec3 centre_ = Vec3::Zero();    ///< bbox centre of the input (input unit)
+  double scale_ = 1;              ///< input units per normalized unit (the input's diagonal)
   std::vector<int> input_index_;  ///< soup vertex -> input vertex, set by canonicalize
   std::map<std::array<double, 3>, Vec3> original_;  ///< snapped position -> input point
 };

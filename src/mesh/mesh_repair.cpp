@@ -236,8 +236,8 @@ void Intake::fillHoles(SurfaceMesh& sm) {
            std::to_string(largest.edges) + " edges (perimeter " +
            fmt(inputLength(largest.perimeter)) + ") around " + fmt(toInput(largest.centre)) +
            "; holes are filled only up to " + std::to_string(opt_.max_hole_edges) +
-           " edges and perimeter " + fmt(inputLength(opt_.max_hole_perimeter_rel * diag_)) +
-           " (" + fmt(opt_.max_hole_perimeter_rel) +
+           " edges and perimeter " + fmt(inputLength(opt_.max_hole_perimeter_rel * diag_)) + " (" +
+           fmt(opt_.max_hole_perimeter_rel) +
            " of the bbox diagonal): close the mesh or raise the limits");
   int added = 0;
   for (const Hole& hole : holes) {
@@ -335,7 +335,8 @@ void Intake::removeDegenerateFaces(SurfaceMesh& sm) {
       }
       if (lo <= 1e-3 * hi) {
         if (!CGAL::Euler::does_satisfy_link_condition(sm.edge(shortest), sm)) continue;
-        const Point mid = CGAL::midpoint(sm.point(sm.source(shortest)), sm.point(sm.target(shortest)));
+        const Point mid =
+            CGAL::midpoint(sm.point(sm.source(shortest)), sm.point(sm.target(shortest)));
         const auto v = CGAL::Euler::collapse_edge(sm.edge(shortest), sm);
         sm.point(v) = mid;
         changed = true;
@@ -431,6 +432,7 @@ IntakeReport Intake::run(TriMesh& mesh) {
   removeDegenerateFaces(sm);
   const double volume = orientOutward(sm);
   toSoup(sm);
+  canonicalize();  // the same surface from any route (holes filled or not): the same numbering
   finish(volume, mesh);
   report_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report_;

@@ -93,11 +93,11 @@ inline double hausdorff(const TriMesh& a, const TriMesh& b) {
 
 /// The tolerances, relative (fractions).
 struct Tolerances {
-  double surface = 0.005;  ///< Hausdorff of the skin outer surfaces / body length
-  double joint = 0.01;     ///< joint position distance / body length
-  double mass = 0.02;      ///< per link
-  double sole_area = 0.05; ///< per sole patch
-  double glue = 0.05;      ///< glue vertex count
+  double surface = 0.005;   ///< Hausdorff of the skin outer surfaces / body length
+  double joint = 0.01;      ///< joint position distance / body length
+  double mass = 0.02;       ///< per link
+  double sole_area = 0.05;  ///< per sole patch
+  double glue = 0.05;       ///< glue vertex count
 };
 
 /// Expects design b to be design a (the reference) within `tol`; `what` names the transform.

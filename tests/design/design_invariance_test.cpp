@@ -57,6 +57,10 @@ const CowPair& cowPair() {
 TEST(DesignInvariance, CowCopyInMillimetresFlippedShuffledRotatedIsTheSameDesign) {
   const CowPair& p = cowPair();
   expectSameDesign(p.ref, p.copy, "mm + flipped + shuffled + duplicates + rotated");
+  // The cow's hooves are small for a 3,000-vertex skin: their soles are refined (and cut
+  // where needed) so that every foot has its 5 patches, in both designs.
+  EXPECT_EQ(p.ref.soles.size(), 20u);
+  EXPECT_EQ(p.ref.flat_soles.feet.size(), 4u);
   // What the intake did to the copy is reported: the flips and the merged duplicates.
   ASSERT_TRUE(p.copy.robot.body.intake.has_value());
   EXPECT_GT(p.copy.robot.body.intake->count(mesh::repair_names::kFlippedFaces), 0);

@@ -4,8 +4,12 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include "core/error.h"
@@ -95,8 +99,44 @@ TEST_P(BuiltinRobot, RegeneratingTheShapeReproducesTheCommittedMesh) {
   ASSERT_EQ(m.numVertices(), r.body_mesh.numVertices())
       << "run `skinbot shape " << GetParam().name << "`";
   ASSERT_EQ(m.numFaces(), r.body_mesh.numFaces());
-  EXPECT_LT((m.V - r.body_mesh.V).cwiseAbs().maxCoeff(), 1e-6);
-  EXPECT_EQ(m.F, r.body_mesh.F);
+  // The intake numbers vertices and faces canonically (by position): match the vertices by
+  // position (the file keeps 7 digits), then compare the faces as oriented triangles.
+  auto key = [](const Eigen::RowVector3d& p) {
+    return std::array<long long, 3>{std::llround(p.x() * 1e5), std::llround(p.y() * 1e5),
+                                    std::llround(p.z() * 1e5)};
+  };
+  std::multimap<std::array<long long, 3>, int> cells;
+  for (int v = 0; v < r.body_mesh.numVertices(); ++v) cells.emplace(key(r.body_mesh.V.row(v)), v);
+  std::vector<int> to(static_cast<size_t>(m.numVertices()), -1);
+  double worst = 0;
+  for (int v = 0; v < m.numVertices(); ++v) {
+    const auto c = key(m.V.row(v));
+    double best = 1e-6;  // the nearest file vertex within 1e-6 m (a neighbouring cell too)
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto [lo, hi] = cells.equal_range({c[0] + dx, c[1] + dy, c[2] + dz});
+          for (auto it = lo; it != hi; ++it) {
+            const double d = (m.V.row(v) - r.body_mesh.V.row(it->second)).cwiseAbs().maxCoeff();
+            if (d < best) best = d, to[static_cast<size_t>(v)] = it->second;
+          }
+        }
+    if (to[static_cast<size_t>(v)] >= 0) worst = std::max(worst, best);
+  }
+  EXPECT_EQ(std::count(to.begin(), to.end(), -1), 0) << "vertices of the shape not in the file";
+  EXPECT_LT(worst, 1e-6);
+  auto oriented = [](int a, int b, int c) {
+    std::array<int, 3> t{a, b, c};
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    return t;
+  };
+  std::set<std::array<int, 3>> committed, regenerated;
+  for (int f = 0; f < m.numFaces(); ++f) {
+    committed.insert(oriented(r.body_mesh.F(f, 0), r.body_mesh.F(f, 1), r.body_mesh.F(f, 2)));
+    const auto g = [&](int k) { return to[static_cast<size_t>(m.F(f, k))]; };
+    regenerated.insert(oriented(g(0), g(1), g(2)));
+  }
+  EXPECT_EQ(regenerated, committed);
 }
 
 INSTANTIATE_TEST_SUITE_P(SeedPaper, BuiltinRobot,

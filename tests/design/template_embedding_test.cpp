@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "design/robot_spec.h"
 #include "io/mesh_io.h"
+#include "mesh/mesh_repair.h"
 #include "skeleton_test_util.h"
 
 using namespace skinbot;
@@ -31,7 +32,9 @@ struct Beetle {
 const Beetle& beetle() {
   static const Beetle b = [] {
     Beetle b;
+    // As loadRobot reads it: through the intake (which numbers the vertices canonically).
     b.body = io::readMesh(kRobots / "beetle" / "body.obj");
+    mesh::intakeMesh(b.body, mesh::IntakeOptions{}, "beetle body.obj");
     b.line = design::extractSkeletalLine(b.body);
     b.tpl = design::loadSkeletonTemplate(kRobots / "templates" / "template1.toml");
     b.committed = design::loadRobot(kRobots / "beetle" / "robot.toml", false);

@@ -61,7 +61,8 @@ bool insideBox(const io::UrdfBox& b, const Vec3& p_L, double tol) {
 
 TEST(DesignUrdf, CollisionBoxesBoundEveryVisualMesh) {
   std::vector<design::UrdfMeshFile> files;
-  const io::UrdfGeometry g = design::urdfGeometry(urdfBeetle(), beetleParts(), {}, "meshes", &files);
+  const io::UrdfGeometry g =
+      design::urdfGeometry(urdfBeetle(), beetleParts(), {}, "meshes", &files);
   ASSERT_EQ(g.visuals.size(), urdfBeetle().links.size());
   int servos = 0;
   for (const auto& f : files) {
@@ -92,7 +93,8 @@ TEST(DesignUrdf, CheckUrdfAcceptsItAndMujocoLoadsTheGeometry) {
       mj_loadXML(urdf.c_str(), nullptr, err, sizeof(err)), mj_deleteModel);
   ASSERT_NE(m, nullptr) << "MuJoCo rejected " << urdf << ": " << err;
   std::vector<design::UrdfMeshFile> files;
-  const io::UrdfGeometry g = design::urdfGeometry(urdfBeetle(), beetleParts(), {}, "meshes", &files);
+  const io::UrdfGeometry g =
+      design::urdfGeometry(urdfBeetle(), beetleParts(), {}, "meshes", &files);
   const auto model = design::toMultibodyModel(urdfBeetle());
   double mass = 0;
   for (const auto& l : model.links) mass += l.mass_kg;
@@ -121,8 +123,8 @@ TEST(DesignUrdf, CheckUrdfAcceptsItAndMujocoLoadsTheGeometry) {
   // back; the bounding box in the body frame must be the STL's (float vertices: 1e-5 m).
   int checked = 0;
   for (const auto& f : files) {
-    const int body =
-        mj_name2id(m.get(), mjOBJ_BODY, urdfBeetle().links[static_cast<size_t>(f.link)].name.c_str());
+    const int body = mj_name2id(m.get(), mjOBJ_BODY,
+                                urdfBeetle().links[static_cast<size_t>(f.link)].name.c_str());
     const std::string stem = fs::path(f.relative_path).stem().string();
     const int mesh = mj_name2id(m.get(), mjOBJ_MESH, stem.c_str());
     ASSERT_GE(mesh, 0) << stem;

@@ -85,7 +85,8 @@ inline TriMesh withDuplicateVertices(TriMesh m, int every = 7) {
 /// `count` faces removed, spread over the face list (small holes far apart).
 inline TriMesh withoutFaces(const TriMesh& m, int count = 3) {
   std::vector<char> drop(static_cast<size_t>(m.numFaces()), 0);
-  for (int k = 0; k < count; ++k) drop[static_cast<size_t>((2 * k + 1) * m.numFaces() / (2 * count))] = 1;
+  for (int k = 0; k < count; ++k)
+    drop[static_cast<size_t>((2 * k + 1) * m.numFaces() / (2 * count))] = 1;
   TriMesh out;
   out.V = m.V;
   out.F.resize(m.numFaces() - count, 3);
@@ -119,7 +120,8 @@ inline std::string asciiStl(const TriMesh& m) {
 inline std::string asciiPly(const TriMesh& m) {
   std::string s = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(m.numVertices()) +
                   "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
-                  std::to_string(m.numFaces()) + "\nproperty list uchar int vertex_indices\nend_header\n";
+                  std::to_string(m.numFaces()) +
+                  "\nproperty list uchar int vertex_indices\nend_header\n";
   char b[160];
   for (int v = 0; v < m.numVertices(); ++v) {
     const auto p = m.V.row(v).cast<float>();
