@@ -131,10 +131,17 @@ void snapToNanometres(TriMesh& m) {
                 r.name.c_str(), r.motor.model.c_str(), 1e3 * r.motor.size_m.x(),
                 1e3 * r.motor.size_m.y(), 1e3 * r.motor.size_m.z(), length);
   std::string msg = b + list;
-  std::snprintf(b, sizeof b,
-                ". A body about %.1f times as large ([body] length_m or scale), thicker legs, "
-                "or [skeleton.embed_options] refuse_thin_legs = false (embed anyway) would do",
-                factor);
+  // The room scales with the body but skin and clearance do not: need / room is a lower bound.
+  if (factor <= 4)
+    std::snprintf(b, sizeof b,
+                  ". A body at least %.1f times as large ([body] length_m or scale), thicker "
+                  "legs, or [skeleton.embed_options] refuse_thin_legs = false (embed anyway) "
+                  "would do",
+                  factor);
+  else
+    std::snprintf(b, sizeof b,
+                  ". The legs need to be several times thicker (or the body more than 4 times "
+                  "as large); [skeleton.embed_options] refuse_thin_legs = false embeds anyway");
   throwBadInput(msg + b);
 }
 

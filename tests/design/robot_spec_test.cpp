@@ -228,7 +228,7 @@ TEST(RobotSpec, RefusesLegsTooThinForTheServo) {
     EXPECT_EQ(e.kind(), ErrorKind::kBadInput);
     EXPECT_NE(m.find("too thin for the MG995R servo"), std::string::npos) << m;
     EXPECT_NE(m.find("front_left knee"), std::string::npos) << m;
-    EXPECT_NE(m.find("times as large"), std::string::npos) << m;
+    EXPECT_NE(m.find("refuse_thin_legs = false"), std::string::npos) << m;
   }
   fs::remove_all(dir);
 }
