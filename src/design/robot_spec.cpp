@@ -12,6 +12,7 @@
 #include "design/folding_regions.h"
 #include "design/skeletal_line.h"
 #include "design/template_embedding.h"
+#include "design/thin_legs.h"
 #include "io/config.h"
 #include "io/mesh_io.h"
 #include "mesh/mesh_check.h"
@@ -99,50 +100,11 @@ std::vector<Vec3> legDirections(const ConfigSection& sk, const std::string& key,
   return out;
 }
 
-/// Rounds the placed body's coordinates (m) to 2^-30 m (0.93 nm): the same body given in
-/// another unit or orientation then has bit-identical coordinates (the differences are
-/// rounding, 1e-16 m), so that the stages after it (skeletal line, remeshing) see one body.
+/// Rounds the placed body's coordinates (m) to 2^-30 m (0.93 nm): one body given in another
+/// unit or orientation is then bit-identical, so later stages (skeletal line) see one body.
 void snapToNanometres(TriMesh& m) {
   for (int v = 0; v < m.numVertices(); ++v)
     for (int k = 0; k < 3; ++k) m.V(v, k) = std::ldexp(std::round(std::ldexp(m.V(v, k), 30)), -30);
-}
-
-/// Throws Error(kBadInput): the legs of the body are too thin for the robot's servo at the
-/// stated size (which leg and joint, the body depth there and the depth needed, and about how
-/// much bigger the robot would have to be).
-[[noreturn]] void refuseThinLegs(const RobotSpec& r, const EmbeddedSkeleton& emb,
-                                 const TriMesh& body) {
-  const double length = body.V.col(0).maxCoeff() - body.V.col(0).minCoeff();
-  std::string list;
-  double factor = 1;
-  for (const auto& m : emb.servo_misfits) {
-    char b[200];
-    std::snprintf(b, sizeof b, "%s%s %s: %.1f mm of body depth, the servo needs %.1f mm",
-                  list.empty() ? "" : "; ", m.leg.c_str(), m.joint.c_str(),
-                  1e3 * std::max(0.0, m.room_m), 1e3 * m.need_m);
-    list += b;
-    factor = std::max(factor, m.room_m > 0 ? m.need_m / m.room_m : 10.0);
-  }
-  char b[320];
-  std::snprintf(b, sizeof b,
-                "robot '%s': the legs are too thin for the %s servo (%.1f x %.1f x %.1f mm) at a "
-                "body length of %.3g m; no point of these leg joints leaves room for it (skin "
-                "and clearance taken off): ",
-                r.name.c_str(), r.motor.model.c_str(), 1e3 * r.motor.size_m.x(),
-                1e3 * r.motor.size_m.y(), 1e3 * r.motor.size_m.z(), length);
-  std::string msg = b + list;
-  // The room scales with the body but skin and clearance do not: need / room is a lower bound.
-  if (factor <= 4)
-    std::snprintf(b, sizeof b,
-                  ". A body at least %.1f times as large ([body] length_m or scale), thicker "
-                  "legs, or [skeleton.embed_options] refuse_thin_legs = false (embed anyway) "
-                  "would do",
-                  factor);
-  else
-    std::snprintf(b, sizeof b,
-                  ". The legs need to be several times thicker (or the body more than 4 times "
-                  "as large); [skeleton.embed_options] refuse_thin_legs = false embeds anyway");
-  throwBadInput(msg + b);
 }
 
 /// Reads the body mesh through the intake (repairs what it can, explains what it cannot)
