@@ -13,6 +13,7 @@
 #include "design/folding_regions.h"
 #include "design/skeletal_line.h"
 #include "design/template_embedding.h"
+#include "design/thin_legs.h"
 #include "io/config.h"
 #include "io/mesh_io.h"
 #include "mesh/mesh_check.h"
@@ -99,6 +100,12 @@ std::vector<Vec3> legDirections(const ConfigSection& sk, const std::string& key,
   return out;
 }
 
+/// Rounds the placed body's coordinates (m) to 2^-30 m (0.93 nm): one body given in another
+/// unit or orientation is then bit-identical, so later stages (skeletal line) see one body.
+void snapToNanometres(TriMesh& m) {
+  for (int v = 0; v < m.numVertices(); ++v)
+    for (int k = 0; k < 3; ++k) m.V(v, k) = std::ldexp(std::round(std::ldexp(m.V(v, k), 30)), -30);
+}
 
 /// Reads the body mesh through the intake (repairs what it can, explains what it cannot)
 /// and brings it into the world frame in metres. With up_axis/forward_axis given the mesh
@@ -107,7 +114,6 @@ std::vector<Vec3> legDirections(const ConfigSection& sk, const std::string& key,
 /// toWorldFrame); otherwise it is only scaled (built-in bodies are stored in the world frame).
 TriMesh placeBodyMesh(BodySpec& body) {
   TriMesh m = io::readMesh(body.mesh, 1.0);
-  body.intake = mesh::intakeMesh(m, mesh::IntakeOptions{}, body.mesh.string());
   const bool place = body.up_axis.has_value();
   char buf[160];
   if (place) {
@@ -119,23 +125,34 @@ TriMesh placeBodyMesh(BodySpec& body) {
     } else {
       p.scale = body.scale;
     }
+    // Rotated before the intake (an exact signed permutation of the axes), so that the
+    // intake sees the same numbers whichever axes the file uses.
     const Mat3 R = mesh::placementRotation(p);
-    TriMesh w = mesh::toWorldFrame(m, p);
-    const double ext =
-        (m.V * R.transpose()).col(0).maxCoeff() - (m.V * R.transpose()).col(0).minCoeff();
+    m.V = m.V * R.transpose();
+    body.intake = mesh::intakeMesh(m, mesh::IntakeOptions{}, body.mesh.string());
+    mesh::MeshPlacement identity = p;
+    identity.up_axis = "+z";
+    identity.forward_axis = "+x";
+    TriMesh w = mesh::toWorldFrame(m, identity);
+    snapToNanometres(w);
+    const double ext = m.V.col(0).maxCoeff() - m.V.col(0).minCoeff();
     if (body.length_m) body.scale = *body.length_m / ext;
-    body.offset_m = w.V.row(0).transpose() - body.scale * R * m.V.row(0).transpose();
+    body.offset_m = w.V.row(0).transpose() - body.scale * m.V.row(0).transpose();
     std::snprintf(buf, sizeof buf, "with up %s, forward %s, %.6g m per mesh unit",
                   body.up_axis->c_str(), body.forward_axis->c_str(), body.scale);
     body.placement_text = buf;
     return w;
   }
+  body.intake = mesh::intakeMesh(m, mesh::IntakeOptions{}, body.mesh.string());
   if (body.length_m) {
     const double ext = m.V.col(0).maxCoeff() - m.V.col(0).minCoeff();
     if (ext <= 0) throwBadInput("mesh '" + body.mesh.string() + "' has zero extent along x");
     body.scale = *body.length_m / ext;
   }
-  m.V *= body.scale;
+  if (body.scale != 1.0) {  // scale 1 is exact: the mesh stays as given
+    m.V *= body.scale;
+    snapToNanometres(m);
+  }
   body.offset_m = Vec3::Zero();
   std::snprintf(buf, sizeof buf, "as stored (its own axes are the robot's), %.6g m per mesh unit",
                 body.scale);
@@ -296,9 +313,11 @@ RobotSpec loadRobot(const fs::path& file, bool load_mesh) {
       eo.max_leg_link_widths_m = legNumbers(sk, "leg_link_widths_m", 0.002, 1.0, tpl);
     if (e.has("front_left_hip_m")) eo.front_left_hip_W = e.vec3("front_left_hip_m", -10, 10);
     if (e.has("rear_left_hip_m")) eo.rear_left_hip_W = e.vec3("rear_left_hip_m", -10, 10);
+    const bool refuse_thin_legs = e.boolean("refuse_thin_legs", true);
     e.finish();
     const SkeletalLine line = extractSkeletalLine(*placed, lo);
     emb = embedTemplate(tpl, *placed, line, eo);
+    if (refuse_thin_legs && !emb->servo_misfits.empty()) refuseThinLegs(r, *emb, *placed);
     // The skeleton's torso centre is at x = y = 0: move the body under it.
     const Vec3 shift(-emb->p_WTorso.x(), -emb->p_WTorso.y(), 0.0);
     placed->V.rowwise() += shift.transpose();
