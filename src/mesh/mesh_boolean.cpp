@@ -8,7 +8,10 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/helpers.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <exception>
+#include <string>
 #include <vector>
 
 #include "core/error.h"
@@ -96,16 +99,24 @@ void settle(ExactMesh& sm) {
 void applyStep(ExactMesh& cur, ExactMesh tool, BooleanOp op, const std::string& what) {
   ExactMesh out;
   bool ok = false;
-  switch (op) {
-    case BooleanOp::kUnion:
-      ok = PMP::corefine_and_compute_union(cur, tool, out);
-      break;
-    case BooleanOp::kDifference:
-      ok = PMP::corefine_and_compute_difference(cur, tool, out);
-      break;
-    case BooleanOp::kIntersection:
-      ok = PMP::corefine_and_compute_intersection(cur, tool, out);
-      break;
+  try {
+    switch (op) {
+      case BooleanOp::kUnion:
+        ok = PMP::corefine_and_compute_union(cur, tool, out);
+        break;
+      case BooleanOp::kDifference:
+        ok = PMP::corefine_and_compute_difference(cur, tool, out);
+        break;
+      case BooleanOp::kIntersection:
+        ok = PMP::corefine_and_compute_intersection(cur, tool, out);
+        break;
+    }
+  } catch (const std::exception& e) {
+    // CGAL's corefinement throws (e.g. "Unauthorized intersections of constraints") when an
+    // operand passes through itself where the other one cuts it.
+    throwNumerical("mesh boolean: " + what + " failed inside CGAL's corefinement (" + e.what() +
+                   "); it throws this where an operand passes through itself where the other "
+                   "one cuts it");
   }
   if (!ok)
     throwNumerical("mesh boolean: " + what +
@@ -156,7 +167,8 @@ TriMesh clipToHalfSpace(const TriMesh& mesh, const Vec3& p_W, const Vec3& n_W) {
                        "clipped mesh");
 }
 
-bool selfIntersects(const TriMesh& mesh) {
+namespace {
+ExactMesh exactCopy(const TriMesh& mesh, const char* caller) {
   ExactMesh sm;
   std::vector<ExactMesh::Vertex_index> vid(static_cast<size_t>(mesh.numVertices()));
   for (int i = 0; i < mesh.numVertices(); ++i)
@@ -165,8 +177,24 @@ bool selfIntersects(const TriMesh& mesh) {
   for (int f = 0; f < mesh.numFaces(); ++f)
     if (sm.add_face(vid[static_cast<size_t>(mesh.F(f, 0))], vid[static_cast<size_t>(mesh.F(f, 1))],
                     vid[static_cast<size_t>(mesh.F(f, 2))]) == ExactMesh::null_face())
-      throwBadInput("selfIntersects: face " + std::to_string(f) + " is non-manifold");
-  return PMP::does_self_intersect(sm);
+      throwBadInput(std::string(caller) + ": face " + std::to_string(f) + " is non-manifold");
+  return sm;
+}
+}  // namespace
+
+bool selfIntersects(const TriMesh& mesh) {
+  return PMP::does_self_intersect(exactCopy(mesh, "selfIntersects"));
+}
+
+std::vector<int> selfIntersectingFaces(const TriMesh& mesh) {
+  const ExactMesh sm = exactCopy(mesh, "selfIntersectingFaces");
+  std::vector<std::pair<ExactMesh::Face_index, ExactMesh::Face_index>> pairs;
+  PMP::self_intersections(faces(sm), sm, std::back_inserter(pairs));
+  std::vector<int> out;
+  for (const auto& [f, g] : pairs) out.push_back(static_cast<int>(f.idx())), out.push_back(static_cast<int>(g.idx()));
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 }  // namespace skinbot::mesh

@@ -55,4 +55,7 @@ TriMesh clipToHalfSpace(const TriMesh& mesh, const Vec3& p_W, const Vec3& n_W);
 /// True when two non-adjacent faces of `mesh` intersect (exact predicates).
 bool selfIntersects(const TriMesh& mesh);
 
+/// The faces of `mesh` (sorted, each once) that intersect a non-adjacent face (exact predicates).
+std::vector<int> selfIntersectingFaces(const TriMesh& mesh);
+
 }  // namespace skinbot::mesh

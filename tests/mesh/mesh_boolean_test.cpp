@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
@@ -208,6 +210,25 @@ TEST(MeshBoolean, RejectsOpenOrInwardOperands) {
   EXPECT_TRUE(mesh::selfIntersects(mesh::concatenateMeshes(
       mesh::makeBox(Vec3(0.02, 0.02, 0.02)),
       mesh::makeBox(Vec3(0.02, 0.02, 0.02), rotated(Vec3(0.005, 0, 0), 0.3, Vec3::UnitZ())))));
+}
+
+TEST(MeshBoolean, SelfIntersectingFacesAreTheCrossingOnesOnly) {
+  // Box a, box b overlapping it (5 mm along x, turned 0.3 rad) and a box 100 mm away, as one mesh:
+  // only faces of the overlapping pair are reported, each once, and none of the far box.
+  const TriMesh a = mesh::makeBox(Vec3(0.02, 0.02, 0.02));
+  const TriMesh b = mesh::makeBox(Vec3(0.02, 0.02, 0.02), rotated(Vec3(0.005, 0, 0), 0.3, Vec3::UnitZ()));
+  const TriMesh far = mesh::makeBox(Vec3(0.02, 0.02, 0.02), rotated(Vec3(0.1, 0, 0), 0.0, Vec3::UnitZ()));
+  const TriMesh m = mesh::concatenateMeshes(mesh::concatenateMeshes(a, b), far);
+  const std::vector<int> f = mesh::selfIntersectingFaces(m);
+  ASSERT_FALSE(f.empty());
+  EXPECT_TRUE(std::is_sorted(f.begin(), f.end()));
+  EXPECT_EQ(std::adjacent_find(f.begin(), f.end()), f.end());
+  const int ab = a.numFaces() + b.numFaces();
+  for (const int i : f) EXPECT_LT(i, ab) << "a face of the far box";
+  bool in_a = false, in_b = false;
+  for (const int i : f) (i < a.numFaces() ? in_a : in_b) = true;
+  EXPECT_TRUE(in_a && in_b);
+  EXPECT_TRUE(mesh::selfIntersectingFaces(mesh::makeSphere(0.01, 12, 6)).empty());
 }
 
 TEST(WindingNumber, OneInsideZeroOutsideTwoInNestedShells) {

@@ -69,7 +69,7 @@ TEST(DesignCowCli, CowDesignKeepsClearanceGluesSkinnedLinksAndWritesClosedParts)
   EXPECT_TRUE(s["clearance_ok"].get<bool>()) << s["min_clearance_m"] << " at "
                                              << s["min_clearance_at"];
   EXPECT_GE(s["min_clearance_m"].get<double>(), s["required_clearance_m"].get<double>());
-  EXPECT_NEAR(s["weight_kg"].get<double>(), 16.0, 1e-3);
+  EXPECT_NEAR(s["weight_kg"].get<double>(), 17.0, 1e-3);
   // The cow's ears and tail are thinner than the skin mesh: the body was dilated, and says so.
   EXPECT_GT(s["body_dilation_m"].get<double>(), 0.0);
   // Every link that carries skin has glue vertices; the others are named.

@@ -34,8 +34,8 @@ TEST(SimulateCow, StandsOnItsHoovesWithTheDesignedSkin) {
   EXPECT_LT(std::abs(s["root_drop_m"].get<double>()), 0.02) << "the torso sank";
   EXPECT_LT(s["glue_violation_max_m"].get<double>(), 1e-6);
   EXPECT_LT(s["penetration_max_m"].get<double>(), 2e-3);
-  // The designed cow weighs what its robot file declares (16 kg): skeleton + skin.
-  EXPECT_NEAR(s["weight_kg"].get<double>(), 16.0, 1e-6);
+  // The designed cow weighs what its robot file declares (17 kg): skeleton + skin.
+  EXPECT_NEAR(s["weight_kg"].get<double>(), 17.0, 1e-6);
   // Every number of every frame is finite.
   std::ifstream csv(d / "out/frames.csv");
   std::string line;

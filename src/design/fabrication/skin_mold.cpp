@@ -264,19 +264,48 @@ bool capTriangles(const TriMesh& S, const std::vector<int>& loop,
 /// vertex of `meshes` lies within `clearance` of the plane;
 /// a plane grazing vertices makes the rounded boolean output carry zero-area slivers.
 double partingOffset(const std::vector<const TriMesh*>& meshes, int axis, double want,
-                     double clearance) {
+                     double clearance, const std::vector<std::pair<double, double>>& avoid) {
   std::vector<double> c;
   for (const TriMesh* m : meshes)
     for (int v = 0; v < m->numVertices(); ++v) c.push_back(m->V(v, axis));
   std::sort(c.begin(), c.end());
+  auto allowed = [&](double x) {
+    for (const auto& [a, b] : avoid)
+      if (x > a - clearance && x < b + clearance) return false;
+    return true;
+  };
   double best = want, best_shift = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i + 1 < c.size(); ++i) {
     const double lo = c[i] + clearance, hi = c[i + 1] - clearance;
     if (lo > hi) continue;
-    const double x = std::clamp(want, lo, hi);
-    if (std::abs(x - want) < best_shift) best_shift = std::abs(x - want), best = x;
+    // The nearest point of the gap to `want`, else a gap point just beside an avoided band.
+    std::vector<double> tries = {std::clamp(want, lo, hi)};
+    for (const auto& [a, b] : avoid)
+      for (const double e : {a - 2 * clearance, b + 2 * clearance})
+        if (e >= lo && e <= hi) tries.push_back(e);
+    for (const double x : tries)
+      if (allowed(x) && std::abs(x - want) < best_shift) best_shift = std::abs(x - want), best = x;
   }
   return best;
+}
+
+/// The extent along `axis` of the faces of `m` that cross another face of `m` (a cap fan
+/// crossing the piece's own skin where its seam loop is far from planar: seen on the cow's rear
+/// torso piece beside the tail). CGAL's corefinement fails where a cut meets such faces.
+std::vector<std::pair<double, double>> selfIntersectionBands(const TriMesh& m, int axis) {
+  std::vector<std::pair<double, double>> bands;
+  for (const int f : mesh::selfIntersectingFaces(m)) {
+    const Vec3 x(m.V(m.F(f, 0), axis), m.V(m.F(f, 1), axis), m.V(m.F(f, 2), axis));
+    bands.emplace_back(x.minCoeff(), x.maxCoeff());
+  }
+  std::sort(bands.begin(), bands.end());
+  std::vector<std::pair<double, double>> merged;  // overlapping face extents joined
+  for (const auto& b : bands)
+    if (!merged.empty() && b.first <= merged.back().second)
+      merged.back().second = std::max(merged.back().second, b.second);
+    else
+      merged.push_back(b);
+  return merged;
 }
 
 }  // namespace
@@ -536,10 +565,12 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
       mesh::applyBooleans(boxMesh(lo, hi), cavity_steps, "cavity block of the " + what, bopt);
   // Rounding the exact halves can leave zero-area slivers that no cleanup removes; a parting
   // plane a little to the side avoids the coincidence that made them.
+  std::vector<std::pair<double, double>> avoid = selfIntersectionBands(mold.outer_solid, ax);
+  for (const auto& band : selfIntersectionBands(core_solid, ax)) avoid.push_back(band);
   for (int attempt = 0; attempt < 3; ++attempt) {
     const double shift = attempt == 0 ? 0.0 : (attempt == 1 ? 1.0 : -1.0) * 2.3e-3;
     mold.parting_offset_m =
-        partingOffset(parting_meshes, ax, centroid[ax] + shift, opt.parting_clearance_m);
+        partingOffset(parting_meshes, ax, centroid[ax] + shift, opt.parting_clearance_m, avoid);
     mold.key_centres_W.clear();
     // Keys at the parting face's corners.
     mold.key_radius_m = opt.key_radius_m;
@@ -560,6 +591,9 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
     Vec3 a_hi = hi + pad, b_lo = lo - pad;
     a_hi[ax] = mold.parting_offset_m;
     b_lo[ax] = mold.parting_offset_m;
+    // A rounded cavity can pass through itself where this plane cuts it (CGAL then refuses
+    // the corefinement): the next parting plane is tried, and the last failure is reported.
+    try {
     mold.half_a = mesh::applyBooleans(
         cavity,
         {{mesh::BooleanOp::kIntersection, boxMesh(lo - pad, a_hi), "half space A"},
@@ -572,6 +606,10 @@ SkinMold buildSkinMold(const SkinPiece& piece, const SkinMoldOptions& opt) {
         "half B of the " + what, bopt);
     mold.core = mesh::applyBooleans(core_solid, {{mesh::BooleanOp::kUnion, handle_mesh, "handle"}},
                                     "core of the " + what, bopt);
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::kNumerical || attempt == 2) throw;
+      continue;
+    }
     // Rounding the exact results can leave needle faces of zero area (seen on the monster's and
     // lizard's torso halves): clean them as the STL will hold them.
     for (TriMesh* m : {&mold.half_a, &mold.half_b, &mold.core}) mesh::cleanRoundedBoolean(*m);
