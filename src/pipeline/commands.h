@@ -2,10 +2,13 @@
 /// The skinbot commands as library functions (src/cli only parses arguments).
 /// Each returns the process exit code: 0 ok, 1 a requested check failed, and throws
 /// skinbot::Error for bad input or failures (the CLI maps those to 2).
+#include <filesystem>
 #include <string>
 #include <vector>
 
 namespace skinbot::pipeline {
+
+struct Scenario;  // pipeline/scenario.h
 
 struct RunArgs {
   std::string scenario;  ///< scenario TOML
@@ -30,6 +33,11 @@ struct PlanArgs {
 /// coupled simulation and writes plan CSVs, the servo program, the Arduino sketch, summary.json,
 /// the report and the video of the tracked simulation.
 int planCommand(const PlanArgs& args);
+/// The plan stage of `skinbot plan` and `skinbot run` on a loaded scenario, into `out`
+/// (summary.json, plan/, servo/, report.pdf, video/). With `own_log` the stage logs to
+/// out/log.txt (else to the caller's log). Returns 0 for a feasible plan, 1 for "no feasible
+/// plan" (everything written, the binding constraints on stderr and in summary.json).
+int planScenario(const Scenario& sc, const std::filesystem::path& out, bool own_log);
 
 struct DesignArgs {
   std::string robot;              ///< robot.toml, its folder, or a built-in robot name

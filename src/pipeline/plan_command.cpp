@@ -103,21 +103,27 @@ std::vector<Vec3> rootPath(const motion::SpacetimeResult& r) {
 }  // namespace
 
 int planCommand(const PlanArgs& args) {
+  const Scenario sc = loadScenario(args.scenario);
+  const fs::path out =
+      args.out_dir.empty() ? fs::path("runs") / (sc.name + "_plan") : fs::path(args.out_dir);
+  const int code = planScenario(sc, out, true);
+  std::printf("%s\n", fs::absolute(out).lexically_normal().string().c_str());
+  return code;
+}
+
+int planScenario(const Scenario& sc, const fs::path& out, bool own_log) {
   StageTimes times;
   const double t_start = nowSeconds();
-  const Scenario sc = loadScenario(args.scenario);
   const design::RobotSpec robot = design::loadRobot(sc.robot_file);
   motion::GaitPlan gait;
   {
     ScopedStage st(times, "gait");
     gait = motion::synthesizeGait(sc.motion, robot);
   }
-  const fs::path out =
-      args.out_dir.empty() ? fs::path("runs") / (sc.name + "_plan") : fs::path(args.out_dir);
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throwIo("cannot create run directory '" + out.string() + "': " + ec.message());
-  log::setFileSink((out / "log.txt").string());
+  if (own_log) log::setFileSink((out / "log.txt").string());
   log::info("plan '" + sc.name + "': robot '" + robot.name + "', gait " + gait.gait + ", " +
             std::to_string(gait.frames) + " frames of " + std::to_string(gait.timestep_s) + " s");
 
@@ -333,8 +339,7 @@ int planCommand(const PlanArgs& args) {
   summary["timings_s"] = timings;
   summary["schema_version"] = 1;  // docs/schemas/plan.schema.json
   io::writeFileAtomic(out / "summary.json", summary.dump(2) + "\n");
-  log::setFileSink("");
-  std::printf("%s\n", fs::absolute(out).lexically_normal().string().c_str());
+  if (own_log) log::setFileSink("");
   if (!verdict.feasible) {
     std::string why;
     for (const auto& b : verdict.binding)

@@ -26,10 +26,13 @@
 #include "io/mesh_io.h"
 #include "io/vtk_writer.h"
 #include "mesh/mesh_check.h"
+#include "motion/gait_synthesis.h"
 #include "pipeline/commands.h"
 #include "pipeline/robot_summary.h"
+#include "pipeline/run_motion.h"
 #include "pipeline/scenario.h"
 #include "pipeline/variants.h"
+#include "report/format_quantity.h"
 #include "report/image.h"
 #include "report/pdf/pdf_writer.h"
 #include "report/render/renderer.h"
@@ -93,6 +96,7 @@ int runScenario(const Scenario& sc, const fs::path& out) {
     throwBadInput("body mesh '" + robot.body.mesh.string() + "' of robot '" + robot.name +
                   "' is not watertight: " + why);
   }
+  if (sc.plan_in_run) (void)motion::synthesizeGait(sc.motion, robot);  // a bad wish writes nothing
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throwIo("cannot create run directory '" + out.string() + "': " + ec.message());
@@ -230,6 +234,34 @@ int runScenario(const Scenario& sc, const fs::path& out) {
     stages_run.push_back("video");
   }
 
+  // ---- motion: the plan stage of `skinbot plan` into motion/ (its own summary, report and
+  // video), its verdict and key figures in this run's summary and report ----
+  int exit_code = 0;
+  json motion = nullptr;
+  if (sc.plan_in_run) {
+    ScopedStage st(times, "motion");
+    try {
+      exit_code = planScenario(sc, out / "motion", false);
+      const json ms = json::parse(io::readFile(out / "motion" / "summary.json"));
+      motion = runMotionFigures(ms);
+      for (const auto& [key, rel] : {std::pair{"motion_summary", "motion/summary.json"},
+                                     std::pair{"motion_report", "motion/report.pdf"},
+                                     std::pair{"motion_video", "motion/video/plan_simulation.mp4"},
+                                     std::pair{"servo_program", "motion/servo/servo_program.csv"}})
+        if (fs::exists(out / rel)) outputs[key] = rel;
+      stages_run.push_back("physics");
+      stages_run.push_back("motion");
+    } catch (const Error& e) {
+      // What the run made before the plan stage is kept; the summary says why it stopped.
+      log::error(std::string("motion: ") + e.what());
+      motion = {{"error", e.what()}};
+      exit_code = 2;
+    }
+    summary["motion"] = motion;
+    if (motion.contains("per_frame_optimization_s"))
+      summary["per_frame_optimization_s"] = motion["per_frame_optimization_s"];
+  }
+
   // Stages that do not exist yet are listed, not faked.
   if (!sc.design.enabled)
     stages_missing.push_back(
@@ -237,13 +269,12 @@ int runScenario(const Scenario& sc, const fs::path& out) {
          {"sentence", "parts, molds and the bill of materials: turned off in the scenario "
                       "([design] enabled = false); `skinbot design " +
                           robot.name + "` runs them"}});
-  stages_missing.push_back(
-      {{"stage", "physics"},
-       {"sentence", "coupled skeleton + neo-Hookean skin simulation with frictional contact"}});
-  stages_missing.push_back(
-      {{"stage", "motion"},
-       {"sentence", "space-time and frame-by-frame optimization of the " + sc.motion.gait +
-                        " (torque curves, COP, support polygons)"}});
+  if (!sc.plan_in_run)
+    stages_missing.push_back(
+        {{"stage", "motion"},
+         {"sentence", "the plan of the " + sc.motion.gait + " and its check in the full coupled "
+                      "simulation: turned off in the scenario ([planner] enabled = false); "
+                      "`skinbot plan` runs it"}});
 
   // ---- report ----
   if (sc.output.report) {
@@ -262,6 +293,10 @@ int runScenario(const Scenario& sc, const fs::path& out) {
     data["joint_table"] = jointTable(robot);
     data["link_table"] = linkTable(robot);
     data["missing_stages"] = stages_missing;
+    if (!motion.is_null()) data["motion"] = runMotionReportData(motion);
+    if (summary["per_frame_optimization_s"].is_number())
+      data["frame_time_s"] =
+          report::formatQuantity(summary["per_frame_optimization_s"].get<double>(), "s");
     data["cover_image"] = "renders/perspective.png";
     data["run_dir"] = fs::absolute(out).lexically_normal().string();
     data["stage_times"] = stageTimesTable(times);
@@ -301,7 +336,7 @@ int runScenario(const Scenario& sc, const fs::path& out) {
   log::info("run directory: " + fs::absolute(out).lexically_normal().string());
   log::setFileSink("");
   std::printf("%s\n", fs::absolute(out).lexically_normal().string().c_str());
-  return 0;
+  return exit_code;
 }
 
 }  // namespace skinbot::pipeline

@@ -81,6 +81,7 @@ Scenario loadScenarioDoc(const io::ConfigDoc& doc) {
     s.torque_limit_fraction =
         pl.number("torque_limit_fraction", 0.0, 1.0, s.torque_limit_fraction);
     s.servo_compensation = pl.boolean("servo_compensation", s.servo_compensation);
+    s.plan_in_run = pl.boolean("enabled", s.plan_in_run);
   }
   pl.finish();
 

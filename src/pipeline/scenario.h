@@ -74,6 +74,9 @@ struct Scenario {
   /// [planner] servo_compensation: the plan's servo commands include the droop its torques
   /// cause (motion/servo_compensation.h); the baseline is never compensated.
   bool servo_compensation = true;
+  /// [planner] enabled: `skinbot run` plans and checks [motion] (the plan stage of `skinbot
+  /// plan`, into RUN_DIR/motion/); false: design, renders and turntable only.
+  bool plan_in_run = true;
   OutputWish output;
   SimulationWish simulation;
   DesignWish design;

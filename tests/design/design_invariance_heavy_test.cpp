@@ -57,24 +57,14 @@ design::DesignedRobot designCopy(const Body& b, const std::string& tag, const st
   return d;
 }
 
-/// The cow (the reference as given) against its transformed copies. The default run designs the
-/// reference and the copy with three faces removed (holes filled and reported); SKINBOT_FULL=1
-/// adds every other transform and the file formats. Not covered (see README, "Not yet
-/// invariant"): the built-in bodies as mesh-only copies (not yet run), and the cow as binary
-/// STL against its OBJ (float coordinates move where the tail is cut loose from the rump: the
-/// skins lie 12.5 mm apart against the 5.1 mm allowed); binary STL, ASCII STL and PLY agree.
-TEST(DesignInvarianceHeavy, CowTransformsGiveTheSameDesign) {
-  const bool full = std::getenv("SKINBOT_FULL") != nullptr;
-  const Body b = body("cow");
-  const TriMesh m = io::readMesh(b.mesh);
-  const design::DesignedRobot ref = designCopy(b, "ref", "body.obj", exactObj(m), b.keys);
-  const design::DesignedRobot holes =
-      designCopy(b, "holes", "body.obj", exactObj(withoutFaces(m, 3)), b.keys);
-  ASSERT_TRUE(holes.robot.body.intake.has_value());
-  EXPECT_EQ(holes.robot.body.intake->count(mesh::repair_names::kFilledHoles), 3);
-  expectSameDesign(ref, holes, "three faces removed");
-  if (!full) return;
-
+/// Every transform of issue 14 against the body as given (mesh-only copies of its robot file):
+/// units (millimetres, inches) with the size stated, faces flipped, vertex and face order,
+/// rotated with the axes stated, exact duplicate vertices; then ASCII STL and PLY against the
+/// binary STL, and the binary STL against the OBJ where `stl_like_obj`. The cow as binary STL
+/// against its OBJ is not compared (see README, "Not yet invariant": float coordinates move
+/// where the tail is cut loose from the rump, 12.5 mm against the 5.1 mm allowed).
+void expectTransformsGiveTheSameDesign(const Body& b, const design::DesignedRobot& ref,
+                                       const TriMesh& m, bool stl_like_obj) {
   auto unit = [&](double file_per_ref) {
     BodyKeys k = b.keys;
     if (k.length_m <= 0) k.scale = b.keys.scale / file_per_ref;
@@ -99,8 +89,48 @@ TEST(DesignInvarianceHeavy, CowTransformsGiveTheSameDesign) {
                    "exact duplicate vertices");
   const design::DesignedRobot stl =
       designCopy(b, "stl", "body.stl", io::meshToBinaryStl(m), b.keys);
+  if (stl_like_obj) expectSameDesign(ref, stl, "binary STL (float coordinates)");
   expectSameDesign(stl, designCopy(b, "astl", "body.stl", asciiStl(m), b.keys), "ASCII STL");
   expectSameDesign(stl, designCopy(b, "ply", "body.ply", asciiPly(m), b.keys), "PLY");
+}
+
+/// The cow (the reference as given) against its transformed copies. The default run designs the
+/// reference and the copy with three faces removed (holes filled and reported); SKINBOT_FULL=1
+/// adds every other transform and the file formats.
+TEST(DesignInvarianceHeavy, CowTransformsGiveTheSameDesign) {
+  const bool full = std::getenv("SKINBOT_FULL") != nullptr;
+  const Body b = body("cow");
+  const TriMesh m = io::readMesh(b.mesh);
+  const design::DesignedRobot ref = designCopy(b, "ref", "body.obj", exactObj(m), b.keys);
+  const design::DesignedRobot holes =
+      designCopy(b, "holes", "body.obj", exactObj(withoutFaces(m, 3)), b.keys);
+  ASSERT_TRUE(holes.robot.body.intake.has_value());
+  EXPECT_EQ(holes.robot.body.intake->count(mesh::repair_names::kFilledHoles), 3);
+  expectSameDesign(ref, holes, "three faces removed");
+  if (full) expectTransformsGiveTheSameDesign(b, ref, m, false);
+}
+
+/// The built-in bodies through mesh-only copies of their robot files (their own robot files
+/// mesh the skin from shape.toml, so a changed body.obj alone would test nothing). The default
+/// run: the beetle in millimetres against the beetle as given; SKINBOT_FULL=1: all three bodies
+/// and every transform.
+TEST(DesignInvarianceHeavy, BuiltinBodiesAsMeshOnlyCopiesGiveTheSameDesign) {
+  const bool full = std::getenv("SKINBOT_FULL") != nullptr;
+  for (const char* name : {"beetle", "monster", "lizard"}) {
+    if (!full && std::string(name) != "beetle") continue;
+    SCOPED_TRACE(name);
+    const Body b = body(name);
+    const TriMesh m = io::readMesh(b.mesh);
+    const design::DesignedRobot ref = designCopy(b, "ref", "body.obj", exactObj(m), b.keys);
+    if (full) {
+      expectTransformsGiveTheSameDesign(b, ref, m, true);
+      continue;
+    }
+    BodyKeys mm = b.keys;
+    mm.scale = b.keys.scale / 1000;
+    expectSameDesign(ref, designCopy(b, "mm", "body.obj", exactObj(scaled(m, 1000)), mm),
+                     "millimetres");
+  }
 }
 
 }  // namespace design_invariance_heavy_test

@@ -104,14 +104,15 @@ inline void writeText(const std::filesystem::path& p, const std::string& text) {
 
 /// A small scenario for `robot` (low resolution, 2 s video) so a test stays quick; the design
 /// stage is off unless `design` says otherwise (its own end-to-end tests are in
-/// design_command_test); `extra_output` goes into [output].
+/// design_command_test), and so is the plan stage (run_motion_test runs it); `extra_output`
+/// goes into [output].
 inline std::string smallRunScenario(const std::string& robot, const std::string& extra_output = "",
                                     const std::string& design = "enabled = false\n") {
   return "[scenario]\nname = \"small\"\nrobot = \"" + robot +
          "\"\n[motion]\ngait = \"walk\"\nspeed_m_s = 0.05\n[output]\nwidth_px = 320\nheight_px = "
          "180\n"
          "video_s = 2.0\nfps = 15\n" +
-         extra_output + "[design]\n" + design;
+         extra_output + "[planner]\nenabled = false\n[design]\n" + design;
 }
 
 }  // namespace skinbot::test
