@@ -1,10 +1,12 @@
 // The walking beetle (issue 12): servo-driven trot with feet lifting off and touching down
 // (tests/physics/coupling/beetle_walk_fixture.h), the case every motion check runs.
-//   BM_CoupledStep_beetleWalk_skinbot/V/R  V skin vertices; R: 0 fast path (default options),
+//   BM_CoupledStep_beetleWalk_skinbot/V/R/N  V skin vertices; R: 0 fast path (default options),
 //                                          1 reference path (CoupledSolverOptions::reference),
 //                                          2 reference + simplicial, 3 2 + warm contacts,
-//                                          4 fast path + inexact contact rounds (rejected)
-//   BM_WalkAccuracy_beetle/V/T/R           T ms of the walk with the options R (as above), the
+//                                          4 fast path + inexact contact rounds (rejected),
+//                                          5 fast path + stale-factor PCG of at most N CG
+//                                          iterations (N = 0: 30)
+//   BM_WalkAccuracy_beetle/V/T/R/N         T ms of the walk with the options R, N (as above), the
 //                                          reference and the reference at half its force
 //                                          tolerance (noise floor);
 //                                          counters: largest root (m), joint (rad) and skin
@@ -44,8 +46,13 @@ physics::fem::NewtonOptions checkNewton() {
 /// warm-started contact labels (rejected: another active set, see coupled_data.h), 0 the
 /// defaults (supernodal factor and chord steps on a reused factor), 4 the defaults with inexact
 /// contact rounds (rejected for the same reason, see coupled_data.h).
-cp::CoupledSolverOptions solverOptions(int r) {
+cp::CoupledSolverOptions solverOptions(int r, int pcg_iterations = 0) {
   if (r == 0) return cp::CoupledSolverOptions{};
+  if (r == 5) {  // stale-factor PCG with at most N CG iterations (N = 0: 30)
+    cp::CoupledSolverOptions o;
+    o.stale_factor_pcg_iterations = pcg_iterations > 0 ? pcg_iterations : 30;
+    return o;
+  }
   if (r == 4) {
     cp::CoupledSolverOptions o;
     o.inexact_round_iterations = 2;
@@ -59,7 +66,8 @@ cp::CoupledSolverOptions solverOptions(int r) {
 
 void BM_CoupledStep_beetleWalk_skinbot(benchmark::State& state) {
   const test::BeetleWalk& b = walk(static_cast<int>(state.range(0)));
-  const cp::CoupledSolverOptions so = solverOptions(static_cast<int>(state.range(1)));
+  const cp::CoupledSolverOptions so = solverOptions(
+      static_cast<int>(state.range(1)), static_cast<int>(state.range(2)));
   const physics::fem::NewtonOptions newton = checkNewton();
   cp::CoupledData d(b.model, b.q0);
   const int ramp_steps = static_cast<int>(std::lround(b.ramp_s / b.model.timestep_s));
@@ -73,8 +81,11 @@ void BM_CoupledStep_beetleWalk_skinbot(benchmark::State& state) {
   }
   std::vector<double> t;
   double a = 0, f = 0, s = 0, ls = 0, k = 0, it = 0, nf = 0, rounds = 0, stick = 0;
+  double cg = 0, cg_it = 0, pcg_dir = 0, pcg_abandoned = 0;
   for (const auto& r : reps) {
     t.push_back(r.total_s);
+    cg += r.cg_s, cg_it += r.cg_iterations, pcg_dir += r.pcg_directions;
+    pcg_abandoned += r.pcg_abandoned;
     a += r.assembly_s, f += r.factorization_s, s += r.solve_s, ls += r.line_search_s;
     k += r.skeleton_s, it += r.newton_iterations, nf += r.factorizations;
     rounds += r.contact_rounds, stick += r.stick_contacts + r.slide_contacts;
@@ -89,6 +100,10 @@ void BM_CoupledStep_beetleWalk_skinbot(benchmark::State& state) {
   state.counters["factorize_ms"] = 1e3 * f / n;
   state.counters["solve_ms"] = 1e3 * s / n;
   state.counters["linesearch_ms"] = 1e3 * ls / n;
+  state.counters["cg_ms"] = 1e3 * cg / n;
+  state.counters["cg_it"] = cg_it / n;
+  state.counters["pcg_dir"] = pcg_dir / n;
+  state.counters["pcg_abandoned"] = pcg_abandoned / n;
   state.counters["skeleton_ms"] = 1e3 * k / n;
   state.counters["newton_it"] = it / n;
   state.counters["factorizations"] = nf / n;
@@ -123,8 +138,10 @@ void BM_WalkAccuracy_beetle(benchmark::State& state) {
   for (auto _ : state) {
     const auto ref = runWalk(b, steps, newton, cp::CoupledSolverOptions::reference(), &t_ref);
     const auto noise = runWalk(b, steps, newton, perturbed, nullptr);
-    const auto fast =
-        runWalk(b, steps, newton, solverOptions(static_cast<int>(state.range(2))), &t_fast);
+    const auto fast = runWalk(
+        b, steps, newton,
+        solverOptions(static_cast<int>(state.range(2)), static_cast<int>(state.range(3))),
+        &t_fast);
     const test::WalkDifference dn = test::compareWalks(ref, noise);
     const test::WalkDifference df = test::compareWalks(ref, fast);
     state.counters["noise_root_m"] = dn.root_m;
@@ -141,21 +158,25 @@ void BM_WalkAccuracy_beetle(benchmark::State& state) {
 }
 
 BENCHMARK(BM_CoupledStep_beetleWalk_skinbot)
-    ->Args({1500, 1})
-    ->Args({1500, 2})
-    ->Args({1500, 3})
-    ->Args({1500, 0})
-    ->Args({1500, 4})
-    ->Args({3000, 1})
-    ->Args({3000, 0})
+    ->Args({1500, 1, 0})
+    ->Args({1500, 2, 0})
+    ->Args({1500, 3, 0})
+    ->Args({1500, 0, 0})
+    ->Args({1500, 4, 0})
+    ->Args({1500, 5, 0})
+    ->Args({3000, 1, 0})
+    ->Args({3000, 0, 0})
+    ->Args({3000, 5, 0})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->Iterations(20);
 BENCHMARK(BM_WalkAccuracy_beetle)
-    ->Args({1000, 500, 0})
-    ->Args({1000, 500, 2})
-    ->Args({1000, 500, 4})
-    ->Args({1500, 1000, 0})
+    ->Args({1000, 500, 0, 0})
+    ->Args({1000, 500, 2, 0})
+    ->Args({1000, 500, 4, 0})
+    ->Args({1000, 500, 5, 0})
+    ->Args({1500, 1000, 0, 0})
+    ->Args({1500, 1000, 5, 0})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
 

@@ -190,6 +190,7 @@ CondensedFrame condenseFrame(const CoupledModel& m, CoupledData& d,
   t0 = nowSeconds();
   stages::analyzeIfNeeded(d);
   d.factor.factorize(d.Hff);
+  d.ws.pcg_ready = false;  // d.factor no longer matches the PCG preconditioner's d.Y, schur
   cf.factorization_s = nowSeconds() - t0;
   // ---- one multi-column solve ----
   t0 = nowSeconds();

@@ -33,6 +33,8 @@ void sizeStepWorkspace(const CoupledModel& model, int num_candidates, CoupledSte
   ws.dyg = VecX::Zero(3 * ng);
   ws.nv_tmp = VecX::Zero(nv);
   ws.factor_constrained.assign(static_cast<size_t>(nx), 0);
+  for (VecX* v : {&ws.cg_rw, &ws.cg_zw, &ws.cg_pw, &ws.cg_qw, &ws.cg_sw}) *v = VecX::Zero(nv);
+  for (VecX* v : {&ws.cg_ry, &ws.cg_zy, &ws.cg_py, &ws.cg_qy, &ws.cg_t}) *v = VecX::Zero(nx);
   ws.q_next = VecX::Zero(nq);
   ws.v_next = VecX::Zero(nv);
   ws.xd_next = VecX::Zero(nx);

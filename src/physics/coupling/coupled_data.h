@@ -58,6 +58,24 @@ struct CoupledSolverOptions {
   /// consistent active set: 0.83 mm of root, 0.018 rad of joint angle and 3.4 mm of skin from
   /// the reference after 0.5 s at 1,000 vertices (noise floor 7e-8 m, 4e-7 rad).
   int inexact_round_iterations = 0;
+  /// Stale-factor preconditioned conjugate gradients (issue 12): each Newton direction solves
+  /// the full coupled system (free skin dofs + skeleton dofs, imposed joints held) by CG,
+  /// preconditioned with the last fresh block factorization (CHOLMOD factor of Hff, Hff^-1 P
+  /// and the skeleton Schur complement, from an earlier iterate, round or step: one solve with
+  /// the old factor per CG iteration). A fresh factorization (and an exact direction) is made
+  /// when CG needs more than this many iterations, stagnates or meets non-positive curvature,
+  /// and when no preconditioner exists yet. Constrained rows of Hff then hold the Hessian's
+  /// diagonal instead of 1 (a dof a later round releases is preconditioned at its scale; the
+  /// step is the same: constrained dofs move by zero either way). Replaces the chord steps of
+  /// max_factor_reuse. 0: off (direct solves). >= 0.
+  int stale_factor_pcg_iterations = 0;
+  /// PCG stops when the largest free residual of the linear system (N, N·m, over the dofs of
+  /// the Newton residual) is at most this fraction of the current Newton residual, or at most
+  /// pcg_floor_fraction of the Newton force tolerance if that is larger (an inexact Newton
+  /// forcing term in physical units). (0, 1).
+  double pcg_forcing = 1e-2;
+  /// See pcg_forcing. (0, 1].
+  double pcg_floor_fraction = 0.1;
   /// The reference path: the behaviour before issue 12's speed work (supernodal, a fresh
   /// factorization at every Newton iterate, every contact restarting as stick); it differs from
   /// the defaults only in max_factor_reuse and inexact_round_iterations.
@@ -67,6 +85,7 @@ struct CoupledSolverOptions {
     o.warm_start_contacts = false;
     o.max_factor_reuse = 0;
     o.inexact_round_iterations = 0;
+    o.stale_factor_pcg_iterations = 0;
     return o;
   }
 };
@@ -98,6 +117,11 @@ struct CoupledStepReport {
   double collision_s = 0;
   double line_search_s = 0;  ///< merit evaluations of the line searches (s)
   int factorizations = 0;    ///< numeric factorizations of the skin system in the step
+  // Stale-factor PCG (CoupledSolverOptions::stale_factor_pcg_iterations).
+  double cg_s = 0;            ///< time in PCG (its factor solves included; not in solve_s) (s)
+  int cg_iterations = 0;      ///< CG iterations, those of abandoned solves included
+  int pcg_directions = 0;     ///< Newton directions found by PCG
+  int pcg_abandoned = 0;      ///< PCG solves abandoned for a fresh factorization
 };
 
 /// How each joint is driven in the current contact round of a step (per joint, nj entries).
@@ -139,6 +163,11 @@ struct CoupledStepWorkspace {
   /// step (a later round may reuse it when it frees no dof, CoupledSolverOptions).
   std::vector<char> factor_constrained;
   bool factor_in_step = false;
+  // ---- stale-factor PCG (coupled_pcg.cpp): the preconditioner is d.factor with d.Y and schur
+  // from the last newtonDirection; pcg_ready false until one ran (condenseFrame clears it) ----
+  bool pcg_ready = false;
+  VecX cg_rw, cg_zw, cg_pw, cg_qw, cg_sw;  ///< nv: residual, preconditioned, direction, K p, tmp
+  VecX cg_ry, cg_zy, cg_py, cg_qy, cg_t;   ///< nx: the same for the skin; factor-solve output
   // ---- commit ----
   VecX q_next;      ///< nq
   VecX v_next;      ///< nv

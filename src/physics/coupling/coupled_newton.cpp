@@ -71,12 +71,15 @@ double newtonDirection(const StepContext& c, const JointSetup& js, int it, bool 
   for (int j = 0; j < c.nj; ++j)
     if (js.drive[static_cast<size_t>(j)] == JointDrive::kImposed) {
       const int k = c.base + j;
+      // With PCG the held dof keeps its scale, for a later round that releases it.
+      const double skk = d.S(k, k);
       ws.Sc.row(k).setZero();
       ws.Sc.col(k).setZero();
-      ws.Sc(k, k) = 1.0;
+      ws.Sc(k, k) = c.solver.stale_factor_pcg_iterations > 0 && skk > 0 ? skk : 1.0;
       ws.schur_rhs[k] = 0.0;
     }
   ws.schur.compute(ws.Sc);
+  ws.pcg_ready = true;  // d.factor, d.Y and schur now form the PCG preconditioner
   d.dw = ws.schur.solve(ws.schur_rhs);
   d.dy.noalias() = -d.z - d.Y * d.dw;
   for (int i = 0; i < c.nx; ++i)
@@ -158,7 +161,8 @@ NewtonResult solveRound(const StepContext& c, const JointSetup& js, const fem::N
   const double step_tol = std::max(opt.step_tolerance_m, 1e-9);
   // A round whose constraints only add to those of the step's current factor (no dof released:
   // a released dof has an identity row there) starts with a chord step on it.
-  const bool carry_factor = c.solver.max_factor_reuse > 0 && d.ws.factor_in_step &&
+  const bool pcg = c.solver.stale_factor_pcg_iterations > 0;
+  const bool carry_factor = !pcg && c.solver.max_factor_reuse > 0 && d.ws.factor_in_step &&
                             constraintsContain(d.constrained_dof, d.ws.factor_constrained);
   int reused = 0;  // chord steps since the last fresh factorization
   double last_resid = std::numeric_limits<double>::infinity();
@@ -182,16 +186,26 @@ NewtonResult solveRound(const StepContext& c, const JointSetup& js, const fem::N
     // ---- direction and line search ----
     // A fresh factorization on the round's first iterate (unless carry_factor), after
     // max_factor_reuse chord steps, and when the last chord step did not halve the residual.
-    bool fresh = (it == 0 && !carry_factor) || reused >= c.solver.max_factor_reuse ||
-                 sv.resid > 0.5 * last_resid;
-    last_resid = sv.resid;
-    double slope = newtonDirection(c, js, it, fresh, rep);
-    if (!fresh && !(slope < 0)) {  // the stale factor gave no descent: refactor
-      fresh = true;
-      slope = newtonDirection(c, js, it, true, rep);
+    // With stale-factor PCG every direction is a (inexact) Newton one: by CG on the last
+    // factorization, or from a fresh factorization when CG gives up.
+    bool fresh = false;
+    double slope = 0;
+    if (pcg) {
+      fresh = !d.ws.pcg_ready || !pcgDirection(c, js, sv.resid, force_tol, rep, slope);
+      if (fresh) slope = newtonDirection(c, js, it, true, rep);
+    } else {
+      fresh = (it == 0 && !carry_factor) || reused >= c.solver.max_factor_reuse ||
+              sv.resid > 0.5 * last_resid;
+      last_resid = sv.resid;
+      slope = newtonDirection(c, js, it, fresh, rep);
+      if (!fresh && !(slope < 0)) {  // the stale factor gave no descent: refactor
+        fresh = true;
+        slope = newtonDirection(c, js, it, true, rep);
+      }
     }
     reused = fresh ? 0 : reused + 1;
-    if (fresh) ++fresh_its;
+    const bool newton_step = fresh || pcg;
+    if (newton_step) ++fresh_its;
     const double tl = nowSeconds();
     const LineSearch ls = lineSearch(c, js, opt, sv.phi, slope, rep);
     rep.line_search_s += nowSeconds() - tl;
@@ -205,7 +219,7 @@ NewtonResult solveRound(const StepContext& c, const JointSetup& js, const fem::N
     ++res.iterations;
     // ---- stop on a negligible step (a Newton one; after a chord step, refactor instead) ----
     if (ls.alpha * std::max(d.dy.cwiseAbs().maxCoeff(), d.dw.cwiseAbs().maxCoeff()) <= step_tol) {
-      if (!fresh) {
+      if (!newton_step) {
         reused = c.solver.max_factor_reuse;
         continue;
       }

@@ -14,6 +14,7 @@
 ///                                           (stick / slide / break)
 ///   solveRound        (coupled_newton.cpp)  Newton on Phi with a backtracking line search
 ///   assembleNewtonSystem (coupled_system.cpp) Phi, gradient, Hessian, glue elimination
+///   pcgDirection      (coupled_pcg.cpp)     the direction by CG on a stale factorization
 ///   commit, reportStep (coupled_step.cpp)   q+, v+, x+, forces, torques; report figures
 #include <string>
 
@@ -93,6 +94,18 @@ struct NewtonResult {
 /// naming the step on a non-finite gradient or step, or a failed line search.
 NewtonResult solveRound(const StepContext& c, const JointSetup& js, const fem::NewtonOptions& opt,
                         CoupledStepReport& rep);
+
+// ---- stale-factor PCG (coupled_pcg.cpp) ----
+
+/// The Newton direction (d.dw, d.dy, d.ws.dyg) of the assembled system by conjugate gradients
+/// on the full coupled system, preconditioned with the last block factorization (d.factor,
+/// d.Y, d.ws.schur; requires d.ws.pcg_ready), to a largest free linear residual of
+/// max(pcg_forcing resid, pcg_floor_fraction force_tol) (N). Returns false (the direction is
+/// then unusable: refactor) when it needs more than stale_factor_pcg_iterations iterations,
+/// stagnates, meets non-positive curvature or gives no descent; else sets `slope`, the
+/// directional derivative of Phi along it (J). Adds its time and counts to rep.
+bool pcgDirection(const StepContext& c, const JointSetup& js, double resid, double force_tol,
+                  CoupledStepReport& rep, double& slope);
 
 // ---- contact rounds (contact_rounds.cpp) ----
 

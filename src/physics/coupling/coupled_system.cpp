@@ -144,10 +144,12 @@ void eliminateGlue(const StepContext& c) {
   d.g_w += d.ws.nv_tmp;
 }
 
-/// Free-dof system: Hff = H with constrained rows/cols replaced by identity; g_F and P zeroed
-/// on constrained dofs.
+/// Free-dof system: Hff = H with constrained rows/cols replaced by identity (with stale-factor
+/// PCG: by the Hessian's diagonal, see CoupledSolverOptions::stale_factor_pcg_iterations); g_F
+/// and P zeroed on constrained dofs.
 void restrictToFreeDofs(const StepContext& c) {
   CoupledData& d = c.d;
+  const bool keep_diagonal = c.solver.stale_factor_pcg_iterations > 0;
   d.Hff = d.H;
   double* val = d.Hff.valuePtr();
   for (int col = 0; col < d.Hff.outerSize(); ++col) {
@@ -155,7 +157,9 @@ void restrictToFreeDofs(const StepContext& c) {
       const int row = static_cast<int>(itr.row());
       if (d.constrained_dof[static_cast<size_t>(row)] ||
           d.constrained_dof[static_cast<size_t>(col)]) {
-        val[&itr.valueRef() - val] = (row == col) ? 1.0 : 0.0;
+        const double h = itr.value();
+        val[&itr.valueRef() - val] =
+            (row == col) ? (keep_diagonal && h > 0 && std::isfinite(h) ? h : 1.0) : 0.0;
       }
     }
   }
