@@ -1,11 +1,12 @@
 // The walking beetle (issue 12): servo-driven trot with feet lifting off and touching down
 // (tests/physics/coupling/beetle_walk_fixture.h), the case every motion check runs.
-//   BM_CoupledStep_beetleWalk_skinbot/V/R/N  V skin vertices; R: 0 fast path (default options),
-//                                          1 reference path (CoupledSolverOptions::reference),
-//                                          2 reference + simplicial, 3 2 + warm contacts,
-//                                          4 fast path + inexact contact rounds (rejected),
-//                                          5 fast path + stale-factor PCG of at most N CG
-//                                          iterations (N = 0: 30)
+//   BM_CoupledStep_beetleWalk_skinbot/V/R/N  V skin vertices; R: 0 fast path (default options:
+//                                          stale-factor PCG of at most N CG iterations, N = 0:
+//                                          the default), 1 reference path
+//                                          (CoupledSolverOptions::reference), 2 reference +
+//                                          simplicial, 3 2 + warm contacts, 4 fast path +
+//                                          inexact contact rounds (rejected), 5 the fast path
+//                                          before PCG (chord steps on a reused factor)
 //   BM_WalkAccuracy_beetle/V/T/R/N         T ms of the walk with the options R, N (as above), the
 //                                          reference and the reference at half its force
 //                                          tolerance (noise floor);
@@ -44,13 +45,18 @@ physics::fem::NewtonOptions checkNewton() {
 
 /// R of the benchmark: 1 the reference, 2 the reference with a simplicial factor, 3 that with
 /// warm-started contact labels (rejected: another active set, see coupled_data.h), 0 the
-/// defaults (supernodal factor and chord steps on a reused factor), 4 the defaults with inexact
-/// contact rounds (rejected for the same reason, see coupled_data.h).
+/// defaults (supernodal factor, stale-factor PCG with at most `pcg_iterations` CG iterations,
+/// 0: the default), 4 the defaults with inexact contact rounds (rejected for the same reason,
+/// see coupled_data.h), 5 the defaults without PCG (chord steps on a reused factor).
 cp::CoupledSolverOptions solverOptions(int r, int pcg_iterations = 0) {
-  if (r == 0) return cp::CoupledSolverOptions{};
-  if (r == 5) {  // stale-factor PCG with at most N CG iterations (N = 0: 30)
+  if (r == 0) {  // the defaults: stale-factor PCG, N = 0: its default iteration limit
     cp::CoupledSolverOptions o;
-    o.stale_factor_pcg_iterations = pcg_iterations > 0 ? pcg_iterations : 30;
+    if (pcg_iterations > 0) o.stale_factor_pcg_iterations = pcg_iterations;
+    return o;
+  }
+  if (r == 5) {  // the defaults before PCG: chord steps on a reused factor
+    cp::CoupledSolverOptions o;
+    o.stale_factor_pcg_iterations = 0;
     return o;
   }
   if (r == 4) {
@@ -66,8 +72,8 @@ cp::CoupledSolverOptions solverOptions(int r, int pcg_iterations = 0) {
 
 void BM_CoupledStep_beetleWalk_skinbot(benchmark::State& state) {
   const test::BeetleWalk& b = walk(static_cast<int>(state.range(0)));
-  const cp::CoupledSolverOptions so = solverOptions(
-      static_cast<int>(state.range(1)), static_cast<int>(state.range(2)));
+  const cp::CoupledSolverOptions so =
+      solverOptions(static_cast<int>(state.range(1)), static_cast<int>(state.range(2)));
   const physics::fem::NewtonOptions newton = checkNewton();
   cp::CoupledData d(b.model, b.q0);
   const int ramp_steps = static_cast<int>(std::lround(b.ramp_s / b.model.timestep_s));
@@ -140,8 +146,7 @@ void BM_WalkAccuracy_beetle(benchmark::State& state) {
     const auto noise = runWalk(b, steps, newton, perturbed, nullptr);
     const auto fast = runWalk(
         b, steps, newton,
-        solverOptions(static_cast<int>(state.range(2)), static_cast<int>(state.range(3))),
-        &t_fast);
+        solverOptions(static_cast<int>(state.range(2)), static_cast<int>(state.range(3))), &t_fast);
     const test::WalkDifference dn = test::compareWalks(ref, noise);
     const test::WalkDifference df = test::compareWalks(ref, fast);
     state.counters["noise_root_m"] = dn.root_m;
@@ -161,22 +166,25 @@ BENCHMARK(BM_CoupledStep_beetleWalk_skinbot)
     ->Args({1500, 1, 0})
     ->Args({1500, 2, 0})
     ->Args({1500, 3, 0})
-    ->Args({1500, 0, 0})
-    ->Args({1500, 4, 0})
     ->Args({1500, 5, 0})
+    ->Args({1500, 0, 0})
+    ->Args({1500, 0, 20})
+    ->Args({1500, 0, 60})
+    ->Args({1500, 4, 0})
     ->Args({3000, 1, 0})
-    ->Args({3000, 0, 0})
     ->Args({3000, 5, 0})
+    ->Args({3000, 0, 0})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->Iterations(20);
 BENCHMARK(BM_WalkAccuracy_beetle)
     ->Args({1000, 500, 0, 0})
+    ->Args({1000, 500, 5, 0})
     ->Args({1000, 500, 2, 0})
     ->Args({1000, 500, 4, 0})
-    ->Args({1000, 500, 5, 0})
     ->Args({1500, 1000, 0, 0})
     ->Args({1500, 1000, 5, 0})
+    ->Args({3000, 200, 0, 0})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
 

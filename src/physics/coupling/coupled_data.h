@@ -45,7 +45,8 @@ struct CoupledSolverOptions {
   /// round before when its constraints only add to that factor's (no dof released).
   /// NewtonOptions::max_iterations then bounds the fresh (Newton) iterations, the chord steps
   /// between them are extra, and only a negligible Newton step counts as convergence.
-  /// 0: a fresh factorization at every iterate (the reference). >= 0.
+  /// 0: a fresh factorization at every iterate (the reference). >= 0. Not used while
+  /// stale_factor_pcg_iterations > 0 (the default).
   int max_factor_reuse = 3;
   /// Inexact contact rounds: a round whose active set is still being found stops after this
   /// many fresh Newton iterations (plus their chord steps) and relabels on that iterate; once
@@ -67,8 +68,16 @@ struct CoupledSolverOptions {
   /// and when no preconditioner exists yet. Constrained rows of Hff then hold the Hessian's
   /// diagonal instead of 1 (a dof a later round releases is preconditioned at its scale; the
   /// step is the same: constrained dofs move by zero either way). Replaces the chord steps of
-  /// max_factor_reuse. 0: off (direct solves). >= 0.
-  int stale_factor_pcg_iterations = 0;
+  /// max_factor_reuse. 0: off (direct solves). >= 0. Measured on the walking beetle (bench_walk,
+  /// OPENBLAS_NUM_THREADS=1, CPU per 5 ms step, chord steps -> PCG): 0.90 -> 0.42 s at 1,500
+  /// vertices (21.8 -> 2.5 factorizations, 174 CG iterations per step), 1.62 -> 0.91 s at
+  /// 3,000 (18.2 -> 3.2, 224); Newton iterations 29 -> 27 and 27 -> 25. 30 was the best limit
+  /// measured (1,500 vertices: 20 gave 0.47 s, 40 0.38-0.40 s, 60 0.54 s, within the load's
+  /// noise); pcg_forcing 1e-2 against 3e-3 (0.40 s) and 3e-2 (0.45 s), 1e-1 took 35 Newton
+  /// iterations. Difference to the reference within its noise floor (README, bench_walk's
+  /// BM_WalkAccuracy_beetle: 1,000 vertices, 0.5 s: 4.7e-8 m root, 2.6e-7 rad, 1.2e-7 m skin
+  /// against 6.6e-8 m, 4.3e-7 rad, 1.4e-7 m between the reference and itself at half tolerance).
+  int stale_factor_pcg_iterations = 30;
   /// PCG stops when the largest free residual of the linear system (N, N·m, over the dofs of
   /// the Newton residual) is at most this fraction of the current Newton residual, or at most
   /// pcg_floor_fraction of the Newton force tolerance if that is larger (an inexact Newton
@@ -78,7 +87,7 @@ struct CoupledSolverOptions {
   double pcg_floor_fraction = 0.1;
   /// The reference path: the behaviour before issue 12's speed work (supernodal, a fresh
   /// factorization at every Newton iterate, every contact restarting as stick); it differs from
-  /// the defaults only in max_factor_reuse and inexact_round_iterations.
+  /// the defaults only in max_factor_reuse and stale_factor_pcg_iterations.
   static CoupledSolverOptions reference() {
     CoupledSolverOptions o;
     o.simplicial_factor = false;

@@ -56,8 +56,8 @@ void applySystem(const CoupledData& d, const VecX& pw, const VecX& py, VecX& qw,
 
 /// (zw, zy) = M^-1 (rw, ry) with the stale block factorization (file comment); ry is zero on
 /// the constrained dofs.
-void applyPreconditioner(const StepContext& c, const JointSetup& js, const VecX& rw,
-                         const VecX& ry, VecX& zw, VecX& zy) {
+void applyPreconditioner(const StepContext& c, const JointSetup& js, const VecX& rw, const VecX& ry,
+                         VecX& zw, VecX& zy) {
   CoupledData& d = c.d;
   CoupledStepWorkspace& ws = d.ws;
   d.factor.solve(ry, ws.cg_t);  // t = Hff_old^-1 r_y

@@ -3,7 +3,8 @@
 // count, servo-driven through a scripted trot (diagonal leg pairs; shoulders swing sinusoidally,
 // the swing pair's knees bend the way that lifts the ankle), so feet lift off and touch down.
 // Shared by tests/bench/bench_walk.cpp (BM_CoupledStep_beetleWalk_skinbot) and the accuracy
-// test of the fast path (tests/physics/coupling/coupled_newton_test.cpp).
+// accuracy tests of the fast paths (tests/physics/coupling/coupled_newton_test.cpp,
+// coupled_pcg_test.cpp).
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -131,6 +132,37 @@ inline WalkDifference compareWalks(const std::vector<WalkSample>& a,
       d.skin_m = std::max(d.skin_m, dx.segment<3>(3 * v).norm());
   }
   return d;
+}
+
+/// Sums of the step reports of a walk (walkFor).
+struct WalkCounts {
+  int factorizations = 0, newton_iterations = 0, unconverged_steps = 0;
+  int cg_iterations = 0, pcg_directions = 0, pcg_abandoned = 0;
+};
+
+/// The walk's states for `steps` steps from rest with the solver `so` and the motion checks'
+/// Newton budget (motion/track_plan.cpp: 8 iterations); its counts added to `counts` if given.
+inline std::vector<WalkSample> walkFor(const BeetleWalk& b, int steps,
+                                       const cp::CoupledSolverOptions& so,
+                                       WalkCounts* counts = nullptr) {
+  physics::fem::NewtonOptions newton;
+  newton.max_iterations = 8;
+  cp::CoupledData d(b.model, b.q0);
+  std::vector<WalkSample> out;
+  const int nj = b.model.skeleton.numJoints();
+  for (int s = 0; s < steps; ++s) {
+    const cp::CoupledStepReport r = cp::coupledStep(b.model, d, walkActuation(b, s), newton, so);
+    if (counts) {
+      counts->factorizations += r.factorizations;
+      counts->newton_iterations += r.newton_iterations;
+      if (!(r.newton_converged && r.contact_converged)) ++counts->unconverged_steps;
+      counts->cg_iterations += r.cg_iterations;
+      counts->pcg_directions += r.pcg_directions;
+      counts->pcg_abandoned += r.pcg_abandoned;
+    }
+    out.push_back({d.q.head<3>(), d.q.tail(nj), d.fem.x});
+  }
+  return out;
 }
 
 }  // namespace skinbot::test

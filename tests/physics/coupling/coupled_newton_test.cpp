@@ -1,7 +1,8 @@
-// The coupled step's fast path (CoupledSolverOptions defaults: chord steps on a reused
-// factor) against the reference path (CoupledSolverOptions::reference(): the solver
-// before issue 12) on the walking beetle: a servo-driven trot with feet lifting off and touching
-// down, at a small skin and the motion checks' Newton budget (8 iterations).
+// The coupled step's chord steps (CoupledSolverOptions::max_factor_reuse, the fast path before
+// stale-factor PCG, which coupled_pcg_test.cpp checks) against the reference path
+// (CoupledSolverOptions::reference(): the solver before issue 12) on the walking beetle: a
+// servo-driven trot with feet lifting off and touching down, at a small skin and the motion checks'
+// Newton budget (8 iterations).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -13,35 +14,35 @@ namespace {
 using namespace skinbot;
 namespace cp = skinbot::physics::coupling;
 
-std::vector<test::WalkSample> walkFor(const test::BeetleWalk& b, int steps,
-                                      const cp::CoupledSolverOptions& so, int* factorizations,
-                                      int* newton_iterations = nullptr,
-                                      int* unconverged_steps = nullptr) {
-  physics::fem::NewtonOptions newton;
-  newton.max_iterations = 8;  // motion/track_plan.cpp's budget
-  cp::CoupledData d(b.model, b.q0);
-  std::vector<test::WalkSample> out;
-  const int nj = b.model.skeleton.numJoints();
-  for (int s = 0; s < steps; ++s) {
-    const cp::CoupledStepReport r =
-        cp::coupledStep(b.model, d, test::walkActuation(b, s), newton, so);
-    if (factorizations) *factorizations += r.factorizations;
-    if (newton_iterations) *newton_iterations += r.newton_iterations;
-    if (unconverged_steps && !(r.newton_converged && r.contact_converged)) ++*unconverged_steps;
-    out.push_back({d.q.head<3>(), d.q.tail(nj), d.fem.x});
-  }
+/// test::walkFor with the counts this file reads.
+std::vector<test::WalkSample> walkCounting(const test::BeetleWalk& b, int steps,
+                                           const cp::CoupledSolverOptions& so, int* factorizations,
+                                           int* newton_iterations = nullptr,
+                                           int* unconverged_steps = nullptr) {
+  test::WalkCounts n;
+  std::vector<test::WalkSample> out = test::walkFor(b, steps, so, &n);
+  if (factorizations) *factorizations += n.factorizations;
+  if (newton_iterations) *newton_iterations += n.newton_iterations;
+  if (unconverged_steps) *unconverged_steps += n.unconverged_steps;
   return out;
 }
 
-TEST(CoupledNewton, FastPathMatchesTheReferenceOnTheWalkingBeetle) {
+/// The defaults with chord steps instead of stale-factor PCG.
+cp::CoupledSolverOptions chordSteps() {
+  cp::CoupledSolverOptions o;
+  o.stale_factor_pcg_iterations = 0;
+  return o;
+}
+
+TEST(CoupledNewton, ChordStepsMatchTheReferenceOnTheWalkingBeetle) {
   const test::BeetleWalk b = test::makeBeetleWalk(500);
   const int steps = 16;  // 0.08 s: the swing pair lifts off, the stance pair takes the weight
   int f_ref = 0, f_fast = 0;
-  const auto ref = walkFor(b, steps, cp::CoupledSolverOptions::reference(), &f_ref);
-  const auto fast = walkFor(b, steps, cp::CoupledSolverOptions{}, &f_fast);
+  const auto ref = walkCounting(b, steps, cp::CoupledSolverOptions::reference(), &f_ref);
+  const auto fast = walkCounting(b, steps, chordSteps(), &f_fast);
   const test::WalkDifference diff = test::compareWalks(ref, fast);
   std::printf(
-      "fast vs reference: root %.3g m, joints %.3g rad, skin %.3g m; factorizations %d "
+      "chord steps vs reference: root %.3g m, joints %.3g rad, skin %.3g m; factorizations %d "
       "(reference %d)\n",
       diff.root_m, diff.joint_rad, diff.skin_m, f_fast, f_ref);
   EXPECT_LT(diff.root_m, 1e-4);
@@ -55,8 +56,8 @@ TEST(CoupledNewton, FastPathMatchesTheReferenceOnTheWalkingBeetle) {
         (ref.back().skin.segment<3>(3 * v) - b.design.shell.tets.V.row(v).transpose()).norm());
   EXPECT_GT(moved, 1e-3);
   EXPECT_LE(f_fast, f_ref);
-  // Determinism: the fast path run again gives the same states bit for bit.
-  const auto again = walkFor(b, 4, cp::CoupledSolverOptions{}, nullptr);
+  // Determinism: the chord path run again gives the same states bit for bit.
+  const auto again = walkCounting(b, 4, chordSteps(), nullptr);
   for (size_t i = 0; i < again.size(); ++i) {
     EXPECT_EQ(again[i].skin, fast[i].skin) << "step " << i;
     EXPECT_EQ(again[i].joints, fast[i].joints) << "step " << i;
@@ -72,13 +73,15 @@ TEST(CoupledNewton, InexactContactRoundsEndOnAConvergedConsistentSolve) {
   int f_fast = 0, f_inexact = 0, it_fast = 0, it_inexact = 0, bad_fast = 0, bad_inexact = 0;
   cp::CoupledSolverOptions inexact;
   inexact.inexact_round_iterations = 2;
-  const auto fast = walkFor(b, steps, cp::CoupledSolverOptions{}, &f_fast, &it_fast, &bad_fast);
-  const auto loose = walkFor(b, steps, inexact, &f_inexact, &it_inexact, &bad_inexact);
+  const auto fast =
+      walkCounting(b, steps, cp::CoupledSolverOptions{}, &f_fast, &it_fast, &bad_fast);
+  const auto loose = walkCounting(b, steps, inexact, &f_inexact, &it_inexact, &bad_inexact);
   const test::WalkDifference diff = test::compareWalks(fast, loose);
-  std::printf("inexact vs fast: root %.3g m, joints %.3g rad, skin %.3g m; Newton %d (%d), "
-              "factorizations %d (%d); steps not converged %d (%d)\n",
-              diff.root_m, diff.joint_rad, diff.skin_m, it_inexact, it_fast, f_inexact, f_fast,
-              bad_inexact, bad_fast);
+  std::printf(
+      "inexact vs fast: root %.3g m, joints %.3g rad, skin %.3g m; Newton %d (%d), "
+      "factorizations %d (%d); steps not converged %d (%d)\n",
+      diff.root_m, diff.joint_rad, diff.skin_m, it_inexact, it_fast, f_inexact, f_fast, bad_inexact,
+      bad_fast);
   EXPECT_LT(it_inexact, it_fast);
   EXPECT_LE(bad_inexact, bad_fast);
   EXPECT_LT(diff.root_m, 2e-3);

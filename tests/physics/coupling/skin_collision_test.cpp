@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "mesh/tet_box.h"
@@ -263,8 +264,19 @@ Fixture twoSheets(double gap, bool self_collision) {
 }  // namespace
 
 TEST(SkinCollision, TwoSheetsPressedTogetherStayApartAndKeepMomentum) {
-  for (bool self : {true, false}) {
-    Fixture f = twoSheets(0.002, self);
+  // Momentum to round-off needs exact Newton directions (factorizations: stale-factor PCG off);
+  // the default PCG keeps it to its linear-solve tolerance (coupled_pcg.cpp).
+  cp::CoupledSolverOptions direct;
+  direct.stale_factor_pcg_iterations = 0;
+  struct Case {
+    bool self;
+    cp::CoupledSolverOptions solver;
+    double momentum_rel;  ///< bound on |p1 - p0| / |p0|
+    const char* name;
+  };
+  for (const Case& k : {Case{true, direct, 1e-8, "direct"}, Case{true, {}, 1e-6, "PCG"},
+                        Case{false, {}, 0.0, "PCG"}}) {
+    Fixture f = twoSheets(0.002, k.self);
     cp::CoupledData d(f.model, f.q0);
     const int na = 5 * 5 * 3;  // vertices of the lower slab
     // 1 mm per step towards the other sheet (less than d_hat: see skin_collision.h).
@@ -273,7 +285,7 @@ TEST(SkinCollision, TwoSheetsPressedTogetherStayApartAndKeepMomentum) {
     double gap_min = 1e9;
     int contacts = 0;
     for (int s = 0; s < 30; ++s) {
-      const auto rep = cp::coupledStep(f.model, d, {});
+      const auto rep = cp::coupledStep(f.model, d, {}, {}, k.solver);
       contacts += rep.self_contacts;
       double top_a = -1e9, bottom_b = 1e9;
       for (int v = 0; v < na; ++v) top_a = std::max(top_a, d.fem.x[3 * v + 2]);
@@ -282,11 +294,13 @@ TEST(SkinCollision, TwoSheetsPressedTogetherStayApartAndKeepMomentum) {
       gap_min = std::min(gap_min, bottom_b - top_a);
     }
     const Vec3 p1 = fem::linearMomentum(f.model.skin, d.fem.v);
-    if (self) {
-      EXPECT_GT(contacts, 0);
-      EXPECT_GT(gap_min, 0.0) << "the sheets interpenetrate";
+    if (k.self) {
+      EXPECT_GT(contacts, 0) << k.name;
+      EXPECT_GT(gap_min, 0.0) << k.name << ": the sheets interpenetrate";
       // Penalty forces are internal: the skin's momentum is kept (no glue, no gravity).
-      EXPECT_LT((p1 - p0).norm(), 1e-8 * p0.norm()) << p0.transpose() << " -> " << p1.transpose();
+      std::printf("%s: relative momentum change %.3g\n", k.name, (p1 - p0).norm() / p0.norm());
+      EXPECT_LT((p1 - p0).norm(), k.momentum_rel * p0.norm())
+          << k.name << ": " << p0.transpose() << " -> " << p1.transpose();
     } else {
       EXPECT_LT(gap_min, 0.0) << "control: without self-collision the sheets pass through";
     }
