@@ -191,7 +191,8 @@ NewtonResult solveRound(const StepContext& c, const JointSetup& js, const fem::N
     bool fresh = false;
     double slope = 0;
     if (pcg) {
-      fresh = !d.ws.pcg_ready || !pcgDirection(c, js, sv.resid, force_tol, rep, slope);
+      fresh = !d.ws.pcg_ready || !d.factor.ok() ||  // no factor (first, failed, condensed)
+              !pcgDirection(c, js, sv.resid, force_tol, rep, slope);
       if (fresh) slope = newtonDirection(c, js, it, true, rep);
     } else {
       fresh = (it == 0 && !carry_factor) || reused >= c.solver.max_factor_reuse ||

@@ -189,7 +189,7 @@ void predict(const StepContext& c, const Actuation& act, CoupledStepReport& rep)
   initialActiveSet(m, d, c.solver.warm_start_contacts);
   d.w = c.dt * d.v;
   d.y = d.collision.self_pairs.empty() ? T.x_hat : d.fem.x;
-  d.ws.factor_in_step = false;  // the factor of an earlier step is not reused
+  d.ws.factor_in_step = false;  // no chord step on an earlier step's factor (PCG may use it)
 }
 
 /// Commit: q+ = q (+) w, v+ = w / dt, x+ = y, skin velocity (x+ - x) / dt, the glue forces and
