@@ -74,9 +74,15 @@ struct CoupledSolverOptions {
   /// 3,000 (18.2 -> 3.2, 224); Newton iterations 29 -> 27 and 27 -> 25. 30 was the best limit
   /// measured (1,500 vertices: 20 gave 0.47 s, 40 0.38-0.40 s, 60 0.54 s, within the load's
   /// noise); pcg_forcing 1e-2 against 3e-3 (0.40 s) and 3e-2 (0.45 s), 1e-1 took 35 Newton
-  /// iterations. Difference to the reference within its noise floor (README, bench_walk's
-  /// BM_WalkAccuracy_beetle: 1,000 vertices, 0.5 s: 4.7e-8 m root, 2.6e-7 rad, 1.2e-7 m skin
-  /// against 6.6e-8 m, 4.3e-7 rad, 1.4e-7 m between the reference and itself at half tolerance).
+  /// iterations. The Hessian diagonal on constrained rows (against 1): 2.5 against 3.7
+  /// factorizations and 174 against 132 CG iterations per step at 1,500 vertices (CPU time
+  /// the same within noise; at 500 vertices 33 against 28 factorizations in 16 steps); on the
+  /// reference path the states are bit for bit the same either way. Difference to the reference
+  /// at its noise floor (bench_walk's BM_WalkAccuracy_beetle, 1,500 vertices over 1 s: 6.3e-8 m
+  /// root, 8.5e-7 rad, 1.4e-7 m skin against 4.5e-8 m, 8.1e-7 rad, 2.0e-7 m between the
+  /// reference and itself at half its force tolerance; 1,000 vertices over 0.5 s and 3,000 over
+  /// 0.2 s alike). Momentum is kept to the CG tolerance, not to round-off (1.1e-7 relative on
+  /// skin_collision_test's two sheets, 5e-12 with direct solves).
   int stale_factor_pcg_iterations = 30;
   /// PCG stops when the largest free residual of the linear system (N, N·m, over the dofs of
   /// the Newton residual) is at most this fraction of the current Newton residual, or at most
