@@ -33,9 +33,14 @@ build: configure
 build-cli: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS) --target skinbot
 
+# Exit 1 of `skinbot run` is an answer, not a failure: the plan was made, checked and reported,
+# and the full simulation did not confirm it (the binding constraints are in the summary and
+# report). Only exit 2 (bad input, a stage that failed) fails `make demo`.
 demo: build-cli
-	@OPENBLAS_NUM_THREADS=$(JOBS) $(BUILD_DIR)/src/skinbot run examples/beetle_walk.toml --out $(DEMO_OUT)
-	@echo "run directory: $(abspath $(DEMO_OUT))"
+	@OPENBLAS_NUM_THREADS=$(JOBS) $(BUILD_DIR)/src/skinbot run examples/beetle_walk.toml --out $(DEMO_OUT); \
+	  rc=$$?; echo "run directory: $(abspath $(DEMO_OUT))"; \
+	  if [ $$rc -eq 1 ]; then echo "no feasible plan: the binding constraints are in $(abspath $(DEMO_OUT))/summary.json (motion.binding_constraints) and report.pdf"; fi; \
+	  [ $$rc -le 1 ]
 
 # ctest runs $(JOBS) tests at once, each with one OpenBLAS and one OpenMP thread: $(JOBS)
 # threads per test put $(JOBS) x $(JOBS) busy threads on $(JOBS) cores, spinning in the kernel
