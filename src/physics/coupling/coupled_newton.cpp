@@ -13,9 +13,7 @@
 #include "physics/fem/incremental_potential.h"
 
 namespace skinbot::physics::coupling::stages {
-namespace {
 
-/// Phi at (w, y) with y's glue dofs set from w (+infinity where a skin tet inverts).
 double meritValue(const StepContext& c, const JointSetup& js, const VecX& w, VecX& y,
                   CoupledStepReport& rep) {
   CoupledData& d = c.d;
@@ -28,6 +26,12 @@ double meritValue(const StepContext& c, const JointSetup& js, const VecX& w, Vec
   }
   return std::isfinite(e) ? e + skeletonPotential(c, js, w, nullptr, nullptr) : e;
 }
+
+double meritSlope(const StepContext& c) {
+  return c.d.g_w.dot(c.d.dw) + c.d.ws.gF.dot(c.d.dy);
+}
+
+namespace {
 
 /// d.grad and d.g_w at the current iterate (d.w, d.y), for the force read-outs.
 void refreshGradient(const StepContext& c, const JointSetup& js) {
@@ -89,7 +93,7 @@ double newtonDirection(const StepContext& c, const JointSetup& js, int it, bool 
   if (!d.dw.allFinite() || !d.dy.allFinite())
     throwNumerical(stepName(rep.step_index) + ", stage Newton direction: the step (dw, dy) is " +
                    "not finite at Newton iteration " + std::to_string(it));
-  return d.g_w.dot(d.dw) + ws.gF.dot(d.dy) + ws.gG.dot(ws.dyg);
+  return meritSlope(c);
 }
 
 /// True if every dof constrained in `old_set` is constrained in `now` (3 #V flags each).

@@ -129,11 +129,8 @@ bool pcgDirection(const StepContext& c, const JointSetup& js, double resid, doub
   }
   if (ok) {
     ws.dyg.noalias() = d.Jg * d.dw;
-    slope = d.g_w.dot(d.dw) + ws.gF.dot(d.dy) + ws.gG.dot(ws.dyg);
-    // Descent in Phi: d.g_w already holds the glue pull, so the derivative is g_w dw + g_F dy
-    // (the slope above, newtonDirection's, adds g_G Jg dw once more; kept for the line search).
-    const double descent = d.g_w.dot(d.dw) + ws.gF.dot(d.dy);
-    ok = d.dw.allFinite() && d.dy.allFinite() && descent < 0;
+    slope = meritSlope(c);
+    ok = d.dw.allFinite() && d.dy.allFinite() && slope < 0;
   }
   rep.cg_s += nowSeconds() - t0;
   ++(ok ? rep.pcg_directions : rep.pcg_abandoned);

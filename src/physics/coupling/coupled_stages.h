@@ -21,6 +21,7 @@
 #include "core/types.h"
 #include "physics/coupling/coupled_data.h"
 #include "physics/coupling/coupled_model.h"
+#include "physics/coupling/coupled_step.h"
 #include "physics/fem/fem_data.h"
 
 namespace skinbot::physics::coupling::stages {
@@ -43,6 +44,18 @@ std::string stepName(int step_index);
 
 /// Motor torque limit of joint j (N·m; <= 0: none).
 double torqueLimit(const CoupledModel& m, int j);
+
+// ---- predict (coupled_step.cpp) ----
+
+/// Keeps the step's start state (q, v, skin x and velocity) in d.ws for restoreStartState,
+/// and q_start for the glue.
+void saveStartState(CoupledData& d);
+
+/// Predict: skeleton terms, joint drives, the skin's backward-Euler terms and external forces,
+/// self-collision candidates, the initial active set and the initial iterate (skeleton
+/// predictor w = dt v; skin at x_hat, or at the collision-free x_n when self-collision
+/// candidates exist: the predictor may have crossed a sheet).
+void predict(const StepContext& c, const Actuation& act, CoupledStepReport& rep);
 
 // ---- assembly (coupled_system.cpp) ----
 
@@ -81,6 +94,16 @@ SystemValues assembleNewtonSystem(const StepContext& c, const VecX& q_start, con
 void analyzeIfNeeded(CoupledData& d, bool simplicial = false);
 
 // ---- Newton (coupled_newton.cpp) ----
+
+/// The merit Phi(w, y) = the skin's incremental potential + skin collision penalties + the
+/// skeleton potential, with y's glue dofs set from w first (J; +infinity where a tet inverts).
+double meritValue(const StepContext& c, const JointSetup& js, const VecX& w, VecX& y,
+                  CoupledStepReport& rep);
+
+/// The directional derivative of Phi along (d.dw, d.dy) at the assembled iterate (J): d.g_w
+/// already holds the skin's pull through the glue (Jg^T g_G), and d.dy is zero on the glue
+/// dofs, so it is g_w . dw + g_F . dy.
+double meritSlope(const StepContext& c);
 
 struct NewtonResult {
   int iterations = 0;

@@ -113,12 +113,16 @@ std::string firstNonFiniteResult(const CoupledData& d) {
   return "";
 }
 
+}  // namespace
+
 void saveStartState(CoupledData& d) {
   d.ws.q_start = d.q;
   d.ws.v_start = d.v;
   d.ws.x_start = d.fem.x;
   d.ws.xd_start = d.fem.v;
 }
+
+namespace {
 
 void restoreStartState(CoupledData& d) {
   d.q = d.ws.q_start;
@@ -167,10 +171,8 @@ void setJointDrives(const StepContext& c, const Actuation& act) {
     }
 }
 
-/// Predict: skeleton terms, joint drives, the skin's backward-Euler terms and external forces,
-/// self-collision candidates, the initial active set and the initial iterate (skeleton
-/// predictor w = dt v; skin at x_hat, or at the collision-free x_n when self-collision
-/// candidates exist: the predictor may have crossed a sheet).
+}  // namespace
+
 void predict(const StepContext& c, const Actuation& act, CoupledStepReport& rep) {
   const CoupledModel& m = c.m;
   CoupledData& d = c.d;
@@ -191,6 +193,8 @@ void predict(const StepContext& c, const Actuation& act, CoupledStepReport& rep)
   d.y = d.collision.self_pairs.empty() ? T.x_hat : d.fem.x;
   d.ws.factor_in_step = false;  // no chord step on an earlier step's factor (PCG may use it)
 }
+
+namespace {
 
 /// Commit: q+ = q (+) w, v+ = w / dt, x+ = y, skin velocity (x+ - x) / dt, the glue forces and
 /// the applied joint torques. Throws Error(kNumerical) (state restored) on non-finite values.

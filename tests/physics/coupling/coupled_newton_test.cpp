@@ -2,13 +2,18 @@
 // stale-factor PCG, which coupled_pcg_test.cpp checks) against the reference path
 // (CoupledSolverOptions::reference(): the solver before issue 12) on the walking beetle: a
 // servo-driven trot with feet lifting off and touching down, at a small skin and the motion checks'
-// Newton budget (8 iterations).
+// Newton budget (8 iterations). And the line search's slope (stages::meritSlope) against
+// central differences of the merit on the skinned leg.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <random>
 
 #include "physics/coupling/beetle_walk_fixture.h"
+#include "physics/coupling/coupled_stages.h"
 #include "physics/coupling/coupled_step.h"
+#include "physics/coupling/leg_fixture.h"
 
 namespace {
 using namespace skinbot;
@@ -89,3 +94,42 @@ TEST(CoupledNewton, InexactContactRoundsEndOnAConvergedConsistentSolve) {
 }
 
 }  // namespace
+
+TEST(CoupledNewton, MeritSlopeIsTheDirectionalDerivativeOfTheMerit) {
+  // The Armijo test of the line search compares Phi's decrease with its slope along the Newton
+  // direction. On the skinned leg (fixed root, gravity, no contact) at an iterate away from the
+  // minimum, along a random direction that keeps the glue dofs on the links (dy = 0 there; the
+  // glue follows w), the slope must equal central differences of Phi. g_w already holds the
+  // skin's pull through the glue: adding g_G . Jg dw once more (the slope before this test)
+  // is off by a term that is checked to be far above the tolerance here.
+  test::Fixture f = test::legFixture(false, true, false, 2e5);
+  cp::CoupledData d(f.model, f.q0);
+  const cp::stages::StepContext c = cp::stages::makeContext(f.model, d);
+  cp::CoupledStepReport rep;
+  cp::stages::saveStartState(d);
+  cp::stages::predict(c, cp::Actuation{}, rep);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  for (int i = 0; i < c.nv; ++i) d.w[i] += 0.05 * n01(rng);
+  for (int i = 0; i < c.nx; ++i)
+    if (!d.constrained_dof[static_cast<size_t>(i)]) d.y[i] += 5e-4 * n01(rng);
+  cp::stages::assembleNewtonSystem(c, d.ws.q_start, d.ws.joints, d.w, d.y);
+  for (int i = 0; i < c.nv; ++i) d.dw[i] = 0.1 * n01(rng);
+  for (int i = 0; i < c.nx; ++i)
+    d.dy[i] = d.constrained_dof[static_cast<size_t>(i)] ? 0.0 : 1e-3 * n01(rng);
+  const double slope = cp::stages::meritSlope(c);
+  const double glue_term = d.ws.gG.dot(d.Jg * d.dw);
+  const VecX w0 = d.w, y0 = d.y, dw = d.dw, dy = d.dy;
+  auto phiAt = [&](double t) {
+    VecX w = w0 + t * dw, y = y0 + t * dy;
+    return cp::stages::meritValue(c, d.ws.joints, w, y, rep);
+  };
+  const double h = 1e-5;
+  const double fd = (phiAt(h) - phiAt(-h)) / (2 * h);
+  const double tol = 1e-5 * (std::abs(fd) + std::abs(glue_term));
+  std::printf("merit slope %.9g, central difference %.9g, glue term %.3g\n", slope, fd,
+              glue_term);
+  EXPECT_NEAR(slope, fd, tol);
+  EXPECT_GT(std::abs(glue_term), 100 * tol) << "the case would not tell a double-counted glue pull";
+}
+
