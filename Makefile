@@ -33,11 +33,13 @@ build: configure
 build-cli: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS) --target skinbot
 
+# One OpenBLAS and one OpenMP thread: with more, Ipopt's linear solver and CHOLMOD sum in thread
+# order and the plan is not the same from run to run (README, "Deterministic output").
 # Exit 1 of `skinbot run` is an answer, not a failure: the plan was made, checked and reported,
 # and the full simulation did not confirm it (the binding constraints are in the summary and
 # report). Only exit 2 (bad input, a stage that failed) fails `make demo`.
 demo: build-cli
-	@OPENBLAS_NUM_THREADS=$(JOBS) $(BUILD_DIR)/src/skinbot run examples/beetle_walk.toml --out $(DEMO_OUT); \
+	@OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 $(BUILD_DIR)/src/skinbot run examples/beetle_walk.toml --out $(DEMO_OUT); \
 	  rc=$$?; echo "run directory: $(abspath $(DEMO_OUT))"; \
 	  if [ $$rc -eq 1 ]; then echo "no feasible plan: the binding constraints are in $(abspath $(DEMO_OUT))/summary.json (motion.binding_constraints) and report.pdf"; fi; \
 	  [ $$rc -le 1 ]

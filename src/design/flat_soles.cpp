@@ -18,16 +18,6 @@ uint64_t edgeKey(int a, int b) {
   return (static_cast<uint64_t>(a) << 32) | static_cast<uint32_t>(b);
 }
 
-/// Feet: leg links without children (as findSolePatches finds them).
-std::vector<int> feetOf(const RobotSpec& robot) {
-  std::vector<char> has_child(robot.links.size(), 0);
-  for (const SkeletonLink& l : robot.links)
-    if (l.parent >= 0) has_child[static_cast<size_t>(l.parent)] = 1;
-  std::vector<int> feet;
-  for (size_t l = 0; l < robot.links.size(); ++l)
-    if (robot.links[l].kind == "leg" && !has_child[l]) feet.push_back(static_cast<int>(l));
-  return feet;
-}
 
 /// The foot (index into feet) nearest to each vertex horizontally, -1 beyond max distance.
 std::vector<int> footOfVertex(const TriMesh& m, const RobotSpec& robot,
@@ -172,7 +162,7 @@ FlatSoleReport makeFlatSoles(TriMesh& m, const RobotSpec& robot, const FlatSoleO
         "makeFlatSoles: min_sole_radius_m > 0, 0 < depth_step_m <= max_depth_m, "
         "min_patch_vertices >= 1 and max_refinements >= 0 are required");
   FlatSoleReport rep;
-  const std::vector<int> feet = feetOf(robot);
+  const std::vector<int> feet = footLinks(robot);
   const double h = o.patches.sole_height_m;
   const int nv0 = m.numVertices();
   rep.feet.resize(feet.size());

@@ -9,6 +9,16 @@
 
 namespace skinbot::design {
 
+std::vector<int> footLinks(const RobotSpec& robot) {
+  std::vector<char> has_child(robot.links.size(), 0);
+  for (const SkeletonLink& l : robot.links)
+    if (l.parent >= 0) has_child[static_cast<size_t>(l.parent)] = 1;
+  std::vector<int> feet;
+  for (size_t l = 0; l < robot.links.size(); ++l)
+    if (robot.links[l].kind == "leg" && !has_child[l]) feet.push_back(static_cast<int>(l));
+  return feet;
+}
+
 std::vector<SolePatch> findSolePatches(const TriMesh& outer, const RobotSpec& robot,
                                        const SolePatchOptions& opt) {
   if (!(opt.sole_height_m > 0) || !(opt.max_foot_distance_m > 0) ||
@@ -16,13 +26,7 @@ std::vector<SolePatch> findSolePatches(const TriMesh& outer, const RobotSpec& ro
     throwBadInput(
         "findSolePatches: sole_height_m, max_foot_distance_m and centre_radius_fraction must be > "
         "0");
-  // Feet: leg links without children.
-  std::vector<char> has_child(robot.links.size(), 0);
-  for (const SkeletonLink& l : robot.links)
-    if (l.parent >= 0) has_child[static_cast<size_t>(l.parent)] = 1;
-  std::vector<int> feet;
-  for (size_t l = 0; l < robot.links.size(); ++l)
-    if (robot.links[l].kind == "leg" && !has_child[l]) feet.push_back(static_cast<int>(l));
+  const std::vector<int> feet = footLinks(robot);
   if (feet.empty())
     throwBadInput("findSolePatches: robot '" + robot.name +
                   "' has no feet (leg links without children)");

@@ -33,6 +33,9 @@ struct SolePatch {
   double area_m2 = 0;
 };
 
+/// The robot's feet: its leg links without children, in link order.
+std::vector<int> footLinks(const RobotSpec& robot);
+
 /// Groups the sole vertices of `outer` (the body / skin outer surface at rest, m, world)
 /// by foot (nearest foot tip, horizontally) and splits each foot's sole into a centre disc
 /// around the sole centroid and four quadrants of the rest. Returns 5 patches per foot, feet

@@ -8,30 +8,13 @@
 #include <nlohmann/json.hpp>
 
 #include "pipeline/cli_util.h"
+#include "pipeline/tiny_trot.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-const char* kTrot = R"([scenario]
-name = "tiny_trot"
-robot = "beetle"
-[motion]
-gait = "trot"
-speed_m_s = 0.05
-cycle_s = 0.2
-cycles = 1
-step_height_m = 0.02
-timestep_s = 0.01
-[simulation]
-skin_vertices = 1200
-[planner]
-rounds_max = 1
-[output]
-width_px = 160
-height_px = 120
-fps = 10
-)";
+const std::string kTrot = skinbot::test::tinyTrotScenario();
 
 }  // namespace
 

@@ -11,35 +11,15 @@
 #include "pipeline/cli_short_names.h"
 #include "pipeline/cli_util.h"
 #include "pipeline/run_motion.h"
+#include "pipeline/tiny_trot.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-/// The plan test's tiny trot (21 frames), designed and simulated at 1,200 skin vertices.
-const char* kRunTrot = R"([scenario]
-name = "tiny_trot_run"
-robot = "beetle"
-[motion]
-gait = "trot"
-speed_m_s = 0.05
-cycle_s = 0.2
-cycles = 1
-step_height_m = 0.02
-timestep_s = 0.01
-[simulation]
-skin_vertices = 1200
-[design]
-skin_vertices = 1200
-fabrication = false
-[planner]
-rounds_max = 1
-[output]
-width_px = 160
-height_px = 120
-fps = 10
-video_s = 1.0
-)";
+/// The plan test's tiny trot, designed at its simulation's 1,200 vertices without fabrication.
+const std::string kRunTrot = skinbot::test::tinyTrotScenario(
+    "tiny_trot_run", "[design]\nskin_vertices = 1200\nfabrication = false\n", "video_s = 1.0\n");
 
 }  // namespace
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "design/fabrication/mold_parting.h"
 #include "mesh/mesh_boolean.h"
 #include "mesh/mesh_check.h"
 #include "mesh/mesh_repair.h"
@@ -260,53 +261,6 @@ bool capTriangles(const TriMesh& S, const std::vector<int>& loop,
   return true;
 }
 
-/// The parting plane's offset along `axis`: `want`, moved to the nearest place where no
-/// vertex of `meshes` lies within `clearance` of the plane;
-/// a plane grazing vertices makes the rounded boolean output carry zero-area slivers.
-double partingOffset(const std::vector<const TriMesh*>& meshes, int axis, double want,
-                     double clearance, const std::vector<std::pair<double, double>>& avoid) {
-  std::vector<double> c;
-  for (const TriMesh* m : meshes)
-    for (int v = 0; v < m->numVertices(); ++v) c.push_back(m->V(v, axis));
-  std::sort(c.begin(), c.end());
-  auto allowed = [&](double x) {
-    for (const auto& [a, b] : avoid)
-      if (x > a - clearance && x < b + clearance) return false;
-    return true;
-  };
-  double best = want, best_shift = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i + 1 < c.size(); ++i) {
-    const double lo = c[i] + clearance, hi = c[i + 1] - clearance;
-    if (lo > hi) continue;
-    // The nearest point of the gap to `want`, else a gap point just beside an avoided band.
-    std::vector<double> tries = {std::clamp(want, lo, hi)};
-    for (const auto& [a, b] : avoid)
-      for (const double e : {a - 2 * clearance, b + 2 * clearance})
-        if (e >= lo && e <= hi) tries.push_back(e);
-    for (const double x : tries)
-      if (allowed(x) && std::abs(x - want) < best_shift) best_shift = std::abs(x - want), best = x;
-  }
-  return best;
-}
-
-/// The extent along `axis` of the faces of `m` that cross another face of `m` (a cap fan
-/// crossing the piece's own skin where its seam loop is far from planar: seen on the cow's rear
-/// torso piece beside the tail). CGAL's corefinement fails where a cut meets such faces.
-std::vector<std::pair<double, double>> selfIntersectionBands(const TriMesh& m, int axis) {
-  std::vector<std::pair<double, double>> bands;
-  for (const int f : mesh::selfIntersectingFaces(m)) {
-    const Vec3 x(m.V(m.F(f, 0), axis), m.V(m.F(f, 1), axis), m.V(m.F(f, 2), axis));
-    bands.emplace_back(x.minCoeff(), x.maxCoeff());
-  }
-  std::sort(bands.begin(), bands.end());
-  std::vector<std::pair<double, double>> merged;  // overlapping face extents joined
-  for (const auto& b : bands)
-    if (!merged.empty() && b.first <= merged.back().second)
-      merged.back().second = std::max(merged.back().second, b.second);
-    else
-      merged.push_back(b);
-  return merged;
-}
 
 }  // namespace
 

@@ -176,7 +176,14 @@ NewtonResult solveRound(const StepContext& c, const JointSetup& js, const fem::N
   for (int it = 0; fresh_its < opt.max_iterations; ++it) {
     // ---- assemble; stop at force balance ----
     const double t0 = nowSeconds();
-    const SystemValues sv = assembleNewtonSystem(c, d.ws.q_start, js, d.w, d.y);
+    SystemValues sv;
+    try {
+      sv = assembleNewtonSystem(c, d.ws.q_start, js, d.w, d.y);
+    } catch (const Error& e) {  // e.g. an inverted tet: say where in the step it was met
+      throw Error(e.kind(), stepName(rep.step_index) + ", stage assembly at Newton iteration " +
+                                std::to_string(it) + " of contact round " +
+                                std::to_string(rep.contact_rounds) + ": " + e.what());
+    }
     res.residual = sv.resid;
     rep.assembly_s += nowSeconds() - t0;
     rep.collision_s += sv.collision_s;
