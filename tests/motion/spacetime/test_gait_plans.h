@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "design/robot_spec.h"
+#include "design/sole_patches.h"
 #include "motion/gait_plan.h"
 #include "motion/spacetime/spacetime_feet.h"
 #include "physics/multibody/inverse_dynamics_t.h"
@@ -22,19 +23,6 @@ struct TestGait {
   double step_height_m = 0.015;
 };
 
-/// The leg's last links of `robot` in link order.
-inline std::vector<int> footLinks(const design::RobotSpec& robot) {
-  std::vector<int> feet;
-  for (size_t k = 1; k < robot.links.size(); ++k) {
-    if (robot.links[k].leg.empty()) continue;
-    bool last = true;
-    for (size_t c = 1; c < robot.links.size(); ++c)
-      if (robot.links[c].parent == static_cast<int>(k) && robot.links[c].leg == robot.links[k].leg)
-        last = false;
-    if (last) feet.push_back(static_cast<int>(k));
-  }
-  return feet;
-}
 
 inline GaitPlan makeTestPlan(const design::RobotSpec& robot, const TestGait& t) {
   GaitPlan plan;
@@ -51,7 +39,7 @@ inline GaitPlan makeTestPlan(const design::RobotSpec& robot, const TestGait& t) 
   physics::multibody::forwardPosesT<double>(model, Vec3(q.head<3>()), Mat3::Identity(),
                                             VecX(q.tail(model.numJoints())), kin);
   const Vec3 com0 = physics::multibody::centerOfMassT<double>(model, kin);
-  for (int link : footLinks(robot)) {
+  for (int link : design::footLinks(robot)) {  // the legs' last links, in link order
     FootPlan fp;
     fp.leg = robot.links[link].leg;
     fp.foot_link = link;
