@@ -79,7 +79,7 @@ the skinbot libraries, their headers and CMake package (find_package(skinbot))."
 # dpkg-shlibdeps, which took 18-30 s of the test's 21 s on this machine (cpack without it:
 # 1.8 s); the price is no minimum versions and a list to update for another Debian release.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
-    "libc6, libstdc++6, libgcc-s1, coinor-libipopt1v5, libcholmod3, libgmp10, libmpfr6, \
+    "libc6, libstdc++6, libgcc-s1, libgomp1, coinor-libipopt1v5, libcholmod3, libgmp10, libmpfr6, \
 libhpdf-2.3.0, libopencv-core406, libopencv-imgcodecs406, libopencv-imgproc406, \
 libopencv-videoio406, libosmesa6, libtomlplusplus3, libeigen3-dev (>= 3.3), \
 nlohmann-json3-dev (>= 3)")

@@ -59,7 +59,10 @@ foreach(line IN LISTS layer_lines)
   if(layer STREQUAL "cli")
     # The top layer is the command itself.
     add_executable(skinbot ${layer_sources})
-    target_link_libraries(skinbot PRIVATE ${layer_deps})
+    # OpenMP only for omp_set_num_threads in main.cpp (one thread by default: deterministic
+    # plans, README "Deterministic output").
+    find_package(OpenMP REQUIRED COMPONENTS CXX)
+    target_link_libraries(skinbot PRIVATE ${layer_deps} OpenMP::OpenMP_CXX)
     target_include_directories(skinbot PRIVATE ${SKINBOT_PRIVATE_INCLUDES_cli})
     target_compile_options(skinbot PRIVATE -Wall -Wextra -Wno-unused-parameter)
     # Exported as skinbot::cli (skinbot::skinbot is the library umbrella). The run path is

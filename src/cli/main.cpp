@@ -1,7 +1,10 @@
 // The skinbot command: argument parsing and calls into the library, nothing else.
 // Exit codes: 0 ok, 1 a requested check failed (e.g. image diff), 2 bad input or error.
+#include <omp.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "cli/git_revision.h"
@@ -35,6 +38,11 @@ std::string versionText() {
 
 int main(int argc, char** argv) {
   using namespace skinbot;
+  // One OpenMP thread unless OMP_NUM_THREADS says otherwise. With libgomp's default (one per
+  // core) Ipopt's linear solver and CHOLMOD sum in thread order, so a plan differs from run to
+  // run (README, "Deterministic output"); one thread was also faster on 2 cores (the demo: 157 s
+  // against 227-248 s wall).
+  if (std::getenv("OMP_NUM_THREADS") == nullptr) omp_set_num_threads(1);
   CLI::App app{
       "skinbot: computational design of skinned quadruped robots.\n"
       "Input is files, output is files; see README.md."};
