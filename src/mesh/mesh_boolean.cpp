@@ -26,6 +26,23 @@ using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
 using ExactMesh = CGAL::Surface_mesh<ExactKernel::Point_3>;
 namespace PMP = CGAL::Polygon_mesh_processing;
 
+/// `m` as an exact surface mesh; `what` names it in the error for a face that cannot be added.
+ExactMesh exactCopy(const TriMesh& m, const std::string& what) {
+  ExactMesh sm;
+  std::vector<ExactMesh::Vertex_index> vid(static_cast<size_t>(m.numVertices()));
+  for (int i = 0; i < m.numVertices(); ++i)
+    vid[static_cast<size_t>(i)] = sm.add_vertex(ExactKernel::Point_3(m.V(i, 0), m.V(i, 1), m.V(i, 2)));
+  for (int f = 0; f < m.numFaces(); ++f) {
+    const auto h =
+        sm.add_face(vid[static_cast<size_t>(m.F(f, 0))], vid[static_cast<size_t>(m.F(f, 1))],
+                    vid[static_cast<size_t>(m.F(f, 2))]);
+    if (h == ExactMesh::null_face())
+      throwBadInput(what + " face " + std::to_string(f) +
+                    " cannot be added (non-manifold or repeated)");
+  }
+  return sm;
+}
+
 /// Checks the preconditions of corefinement on a double mesh and converts it.
 ExactMesh toExact(const TriMesh& m, const std::string& name, const BooleanOptions& options) {
   const MeshReport rep = checkMesh(m, 0.0);
@@ -36,18 +53,7 @@ ExactMesh toExact(const TriMesh& m, const std::string& name, const BooleanOption
     if (!(rep.signed_volume_m3 > 0)) msg += " signed volume <= 0 (inward or empty);";
     throwBadInput(msg);
   }
-  ExactMesh sm;
-  std::vector<ExactMesh::Vertex_index> vid(static_cast<size_t>(m.numVertices()));
-  for (int i = 0; i < m.numVertices(); ++i)
-    vid[static_cast<size_t>(i)] = sm.add_vertex(ExactKernel::Point_3(m.V(i, 0), m.V(i, 1), m.V(i, 2)));
-  for (int f = 0; f < m.numFaces(); ++f) {
-    const auto h =
-        sm.add_face(vid[static_cast<size_t>(m.F(f, 0))], vid[static_cast<size_t>(m.F(f, 1))],
-                    vid[static_cast<size_t>(m.F(f, 2))]);
-    if (h == ExactMesh::null_face())
-      throwBadInput("mesh boolean: operand '" + name + "' face " + std::to_string(f) +
-                    " cannot be added (non-manifold or repeated)");
-  }
+  ExactMesh sm = exactCopy(m, "mesh boolean: operand '" + name + "'");
   if (options.check_self_intersections && PMP::does_self_intersect(sm))
     throwBadInput("mesh boolean: operand '" + name + "' intersects itself");
   return sm;
@@ -167,20 +173,6 @@ TriMesh clipToHalfSpace(const TriMesh& mesh, const Vec3& p_W, const Vec3& n_W) {
                        "clipped mesh");
 }
 
-namespace {
-ExactMesh exactCopy(const TriMesh& mesh, const char* caller) {
-  ExactMesh sm;
-  std::vector<ExactMesh::Vertex_index> vid(static_cast<size_t>(mesh.numVertices()));
-  for (int i = 0; i < mesh.numVertices(); ++i)
-    vid[static_cast<size_t>(i)] =
-        sm.add_vertex(ExactKernel::Point_3(mesh.V(i, 0), mesh.V(i, 1), mesh.V(i, 2)));
-  for (int f = 0; f < mesh.numFaces(); ++f)
-    if (sm.add_face(vid[static_cast<size_t>(mesh.F(f, 0))], vid[static_cast<size_t>(mesh.F(f, 1))],
-                    vid[static_cast<size_t>(mesh.F(f, 2))]) == ExactMesh::null_face())
-      throwBadInput(std::string(caller) + ": face " + std::to_string(f) + " is non-manifold");
-  return sm;
-}
-}  // namespace
 
 bool selfIntersects(const TriMesh& mesh) {
   return PMP::does_self_intersect(exactCopy(mesh, "selfIntersects"));
